@@ -1,0 +1,154 @@
+#include "assembly/assembler.hpp"
+
+#include <cmath>
+
+namespace stribeck {
+
+Assembler::Assembler(std::vector<const PairInteraction*> components) : components_(std::move(components)) {
+  for (const auto* c : components_) any_history_ = any_history_ || c->has_history();
+  responses_.resize(components_.size());
+}
+
+void Assembler::set_pairs(int n_particles, const std::vector<IndexPair>& pairs, bool pattern_changed) {
+  if (any_history_) {
+    // Both lists are sorted: one merge carries every surviving pair's spring over.
+    std::vector<ContactHistory> carried(pairs.size());
+    std::size_t old = 0;
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+      while (old < pairs_.size() && pairs_[old] < pairs[p]) ++old;
+      if (old < pairs_.size() && pairs_[old] == pairs[p]) carried[p] = histories_[old];
+    }
+    histories_.swap(carried);
+  }
+  pairs_ = pairs;
+  pattern_.build(n_particles, pairs_, pattern_changed);
+  geometry_.resize(pairs_.size());
+  for (auto& r : responses_) r.resize(pairs_.size());
+  rhs_ = Eigen::VectorXd::Zero(6 * n_particles);
+}
+
+void Assembler::update_geometry(const LeesEdwardsBox& box, const std::vector<Vec3>& x, const std::vector<double>& a) {
+  for (std::size_t p = 0; p < pairs_.size(); ++p) {
+    PairGeometry& g = geometry_[p];
+    g.i = pairs_[p].i;
+    g.j = pairs_[p].j;
+    g.ai = a[g.i];
+    g.aj = a[g.j];
+    const MinimumImage m = box.separation(x[g.i], x[g.j]);
+    g.d = m.d;
+    g.shift = m.shift;
+    g.r = m.d.norm();
+    g.n = m.d / g.r;
+    g.h = g.r - g.ai - g.aj;
+  }
+}
+
+Vector12 Assembler::gather(std::size_t p, const Eigen::VectorXd& v) const {
+  Vector12 out;
+  out.head<6>() = v.segment<6>(6 * pairs_[p].i);
+  out.tail<6>() = v.segment<6>(6 * pairs_[p].j);
+  return out;
+}
+
+void Assembler::assemble(const AssemblyParameters& params, const std::vector<double>& radii,
+                         const Eigen::VectorXd& previous, const std::vector<Vec3>* external) {
+  params_ = params;
+  pattern_.zero_values();
+  rhs_.setZero();
+  const int n = static_cast<int>(radii.size());
+  for (int i = 0; i < n; ++i) {
+    // Stokes drag 6πη0 a = a and rotational drag 8πη0 a³ = (4/3) a³ with η0 = 1/(6π) (DESIGN §1).
+    pattern_.add_diagonal(i, radii[i], 4.0 / 3.0 * radii[i] * radii[i] * radii[i]);
+    if (external) rhs_.segment<3>(6 * i) += (*external)[i];
+  }
+  static ContactHistory no_history;
+  for (std::size_t p = 0; p < pairs_.size(); ++p) {
+    const PairGeometry& g = geometry_[p];
+    const Vector12 v_aff = affine_velocity(g.d, params.shear_rate);
+    const PairKinematics before = pair_kinematics(g, gather(p, previous) + v_aff);
+    ContactHistory& hist = any_history_ ? histories_[p] : no_history;
+    Matrix12 block;
+    bool block_used = false;
+    Vector12 force = Vector12::Zero();
+    for (std::size_t c = 0; c < components_.size(); ++c) {
+      const PairResponse r = components_[c]->evaluate(g, before, params.dt, hist);
+      responses_[c][p] = r;
+      if (!r.active()) continue;
+      if (!block_used) {
+        block.setZero();
+        block_used = true;
+      }
+      if (r.has_resistance) {
+        const Matrix12 R = resistance_block(g.n, r.resistance);
+        block += R;
+        force -= R * strain_velocity(g.n, g.ai, g.aj, params.shear_rate);
+      }
+      force += generalised_force(g, r.normal_force, r.tangential_force);
+      if (!params.implicit) continue;
+      if (r.normal_stiffness > 0) {
+        const Vector12 b = normal_operator(g.n);
+        const double k = params.dt * r.normal_stiffness;
+        block.noalias() += k * b * b.transpose();
+        force -= k * b * b.dot(v_aff);
+      }
+      if (r.tangential_stiffness > 0) {
+        const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
+        const double k = params.dt * r.tangential_stiffness;
+        block.noalias() += k * S.transpose() * S;
+        force -= k * S.transpose() * (S * v_aff);
+      }
+    }
+    if (!block_used) continue;
+    pattern_.add_pair(static_cast<int>(p), block);
+    rhs_.segment<6>(6 * g.i) += force.head<6>();
+    rhs_.segment<6>(6 * g.j) += force.tail<6>();
+  }
+  if (any_history_) start_histories_ = histories_;
+}
+
+Vector12 Assembler::end_of_step_force(std::size_t c, std::size_t p, const Eigen::VectorXd& velocity) const {
+  const PairResponse& r = responses_[c][p];
+  const PairGeometry& g = geometry_[p];
+  Vector12 f = Vector12::Zero();
+  if (!r.active()) return f;
+  const Vector12 v = gather(p, velocity);
+  if (r.has_resistance)
+    f -= resistance_block(g.n, r.resistance) * (v + strain_velocity(g.n, g.ai, g.aj, params_.shear_rate));
+  f += generalised_force(g, r.normal_force, r.tangential_force);
+  if (params_.implicit && (r.normal_stiffness > 0 || r.tangential_stiffness > 0)) {
+    const Vector12 vt = v + affine_velocity(g.d, params_.shear_rate);
+    if (r.normal_stiffness > 0) {
+      const Vector12 b = normal_operator(g.n);
+      f -= params_.dt * r.normal_stiffness * b * b.dot(vt);
+    }
+    if (r.tangential_stiffness > 0) {
+      const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
+      f -= params_.dt * r.tangential_stiffness * S.transpose() * (S * vt);
+    }
+  }
+  return f;
+}
+
+int Assembler::advance_histories(const Eigen::VectorXd& velocity) {
+  if (!any_history_) return 0;
+  int changed = 0;
+  for (std::size_t p = 0; p < pairs_.size(); ++p) {
+    const PairGeometry& g = geometry_[p];
+    const PairKinematics solved = pair_kinematics(g, gather(p, velocity) + affine_velocity(g.d, params_.shear_rate));
+    for (std::size_t c = 0; c < components_.size(); ++c)
+      if (components_[c]->has_history() &&
+          components_[c]->advance(g, solved, params_.dt, responses_[c][p], histories_[p]))
+        ++changed;
+  }
+  return changed;
+}
+
+void Assembler::restart_step_keeping_states() {
+  for (std::size_t p = 0; p < histories_.size(); ++p) {
+    const bool sliding = histories_[p].sliding;
+    histories_[p] = start_histories_[p];
+    histories_[p].sliding = sliding;
+  }
+}
+
+}  // namespace stribeck

@@ -1,0 +1,64 @@
+// Turns pairs into the global system [R + dt K] V' = F^E + F^P - dt K V_aff of DESIGN §5. It owns the
+// per-pair geometry, each component's answer and the contact histories; it knows components only
+// through the PairInteraction contract, so a new force law plugs in without changes here.
+#pragma once
+
+#include <Eigen/Dense>
+#include <vector>
+
+#include "assembly/block_pattern.hpp"
+#include "physics/pair_interaction.hpp"
+
+namespace stribeck {
+
+struct AssemblyParameters {
+  double shear_rate = 0;
+  double dt = 0;
+  bool implicit = true;  // false: the explicit scheme, K left out of matrix and right-hand side
+};
+
+class Assembler {
+ public:
+  explicit Assembler(std::vector<const PairInteraction*> components);
+
+  // After a neighbour-list rebuild; histories of pairs present before are carried over.
+  void set_pairs(int n_particles, const std::vector<IndexPair>& pairs, bool pattern_changed);
+  void update_geometry(const LeesEdwardsBox& box, const std::vector<Vec3>& x, const std::vector<double>& a);
+  // `previous` is last step's V' (6N, zero on the first step); `external` optional forces on particles.
+  void assemble(const AssemblyParameters& p, const std::vector<double>& radii, const Eigen::VectorXd& previous,
+                const std::vector<Vec3>* external);
+
+  const SymmetricCsc& matrix() const { return pattern_.matrix(); }
+  const Eigen::VectorXd& rhs() const { return rhs_; }
+
+  // Contact histories: keep the start-of-step springs so a fixed-point pass can redo the step with the
+  // stick/slip states the last solve found. advance returns the number of pairs that changed state.
+  int advance_histories(const Eigen::VectorXd& velocity);
+  void restart_step_keeping_states();
+  void commit_histories() {}
+
+  std::size_t pair_count() const { return geometry_.size(); }
+  const PairGeometry& geometry(std::size_t p) const { return geometry_[p]; }
+  const std::vector<const PairInteraction*>& components() const { return components_; }
+  const PairResponse& response(std::size_t c, std::size_t p) const { return responses_[c][p]; }
+  const ContactHistory* history(std::size_t p) const { return histories_.empty() ? nullptr : &histories_[p]; }
+  // (U_i, Ω_i, U_j, Ω_j) of the pair from a 6N vector.
+  Vector12 gather(std::size_t p, const Eigen::VectorXd& v) const;
+  // The pair's generalised force from component c at the end of the step, consistent with the solve:
+  // lubrication -R(V' + V_E); others F(x^n) - dt K (V' + V_aff) (implicit) or F(x^n) (explicit).
+  Vector12 end_of_step_force(std::size_t c, std::size_t p, const Eigen::VectorXd& velocity) const;
+  const AssemblyParameters& parameters() const { return params_; }
+
+ private:
+  std::vector<const PairInteraction*> components_;
+  bool any_history_ = false;
+  BlockPattern pattern_;
+  std::vector<IndexPair> pairs_;
+  std::vector<PairGeometry> geometry_;
+  std::vector<std::vector<PairResponse>> responses_;  // [component][pair]
+  std::vector<ContactHistory> histories_, start_histories_;
+  Eigen::VectorXd rhs_;
+  AssemblyParameters params_;
+};
+
+}  // namespace stribeck

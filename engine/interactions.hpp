@@ -1,0 +1,14 @@
+// Builds the components a scene names, and only those (DESIGN §4: each interaction is opt-in).
+#pragma once
+#include <vector>
+
+#include "io/scene.hpp"
+#include "physics/pair_interaction.hpp"
+
+namespace stribeck {
+
+std::vector<InteractionPtr> make_interactions(const Scene& scene);
+// Largest surface gap any of the components acts at, for radii (ai, aj).
+double interaction_range(const std::vector<InteractionPtr>& components, double ai, double aj);
+
+}  // namespace stribeck

@@ -1,0 +1,40 @@
+// Time-averaged observables: every step adds its stresses weighted by dt; a sample (every
+// output.sample_every strain) is the average since the previous one, so nothing between samples is lost.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "engine/simulation.hpp"
+
+namespace stribeck {
+
+class ObservableRecorder {
+ public:
+  void add_step(const Simulation& sim, const StepReport& report);
+  bool empty() const { return weight_ == 0; }
+  // Closes the current interval; returns the averaged values by name.
+  std::map<std::string, double> close_interval(const Simulation& sim);
+
+  // The history of closed intervals, for the steady-state averages of summary.json.
+  const std::vector<double>& sample_strains() const { return strains_; }
+  const std::map<std::string, std::vector<double>>& series() const { return series_; }
+  long fixed_point_passes() const { return fixed_point_passes_; }
+  double max_residual() const { return max_residual_; }
+  long fallbacks() const { return fallbacks_; }
+
+ private:
+  void accumulate(const std::string& name, double value, double weight);
+  std::map<std::string, double> sums_;
+  double weight_ = 0;
+  long steps_in_interval_ = 0;
+  double interval_residual_ = 0;
+  std::vector<double> strains_;
+  std::map<std::string, std::vector<double>> series_;
+  long fixed_point_passes_ = 0;
+  long fallbacks_ = 0;
+  double max_residual_ = 0;
+};
+
+}  // namespace stribeck

@@ -1,0 +1,19 @@
+// A whole run of one scene: configuration, time stepping to the target strain, observables sampled
+// into HDF5, and summary.json. A diverging run stops with its diagnostic and leaves readable output.
+#pragma once
+#include <string>
+
+#include "io/scene.hpp"
+
+namespace stribeck {
+
+struct RunOutcome {
+  bool completed = false;
+  std::string message;      // diagnostic when not completed
+  std::string results_file;
+  std::string summary_file;
+};
+
+RunOutcome run_scene(const Scene& scene, bool show_progress);
+
+}  // namespace stribeck

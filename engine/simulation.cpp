@@ -1,0 +1,162 @@
+#include "engine/simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "engine/interactions.hpp"
+#include "engine/solver_factory.hpp"
+
+namespace stribeck {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+}  // namespace
+
+Simulation::Simulation(const Scene& scene, const Configuration& configuration)
+    : scene_(scene),
+      box_(configuration.box),
+      x_(configuration.positions),
+      a_(configuration.radii),
+      shear_rate_(scene.flow.shear_rate),
+      components_(make_interactions(scene)) {
+  for (Vec3& p : x_) p = box_.wrap(p);
+  velocity_ = Eigen::VectorXd::Zero(6 * static_cast<Eigen::Index>(x_.size()));
+  const auto* components = &components_;
+  neighbours_ = std::make_unique<NeighbourList>(
+      [components](double ai, double aj) { return interaction_range(*components, ai, aj); }, scene.neighbour.skin);
+  std::vector<const PairInteraction*> raw;
+  for (const auto& c : components_) raw.push_back(c.get());
+  assembler_ = std::make_unique<Assembler>(raw);
+  solver_ = make_solver(scene.solver);
+}
+
+Simulation::~Simulation() = default;
+
+double Simulation::choose_dt() const {
+  if (scene_.time.dt > 0) return scene_.time.dt;
+  // Largest non-affine translation of the last step; the shear rate is a floor so that the affine motion
+  // of neighbours one radius apart also moves at most max_displacement per step.
+  double vmax = shear_rate_;
+  for (std::size_t i = 0; i < x_.size(); ++i) vmax = std::max(vmax, velocity_.segment<3>(6 * i).norm());
+  return scene_.time.max_displacement / vmax;
+}
+
+void Simulation::rebuild_if_needed(StepReport& report) {
+  if (!neighbours_->needs_rebuild()) return;
+  const auto t0 = Clock::now();
+  const bool changed = neighbours_->build(box_, x_, a_);
+  assembler_->set_pairs(static_cast<int>(x_.size()), neighbours_->pairs(), changed);
+  report.rebuilt = true;
+  seconds_.neighbour += seconds_since(t0);
+}
+
+void Simulation::solve_into(StepReport& report) {
+  report.solve = solver_->solve(assembler_->matrix(), assembler_->rhs().data(), velocity_.data());
+  seconds_.analysis += report.solve.seconds_analysis;
+  seconds_.factorization += report.solve.seconds_factorization;
+  seconds_.solve += report.solve.seconds_solve;
+  if (report.solve.analyzed) {
+    report.analyzed = true;
+    ++analyses_;
+  }
+}
+
+void Simulation::check_step(const StepReport& report) const {
+  auto fail = [&](const std::string& what) {
+    std::ostringstream os;
+    os << "step " << step_ << ", strain " << strain_ << ": " << what;
+    throw DivergenceError(os.str());
+  };
+  if (!velocity_.allFinite()) fail("non-finite velocity from the solve");
+  // A step that carries a particle further than half the smallest radius has no resolved dynamics left:
+  // this is how an explicit step far beyond its stability limit shows itself before anything overflows.
+  double amin = a_.empty() ? 1.0 : *std::min_element(a_.begin(), a_.end());
+  for (std::size_t i = 0; i < x_.size(); ++i) {
+    const double moved = report.dt * velocity_.segment<3>(6 * i).norm();
+    if (moved > kDivergentDisplacement * amin) {
+      std::ostringstream os;
+      os << "particle " << i << " moved " << moved << " in one step (limit " << kDivergentDisplacement * amin
+         << "): the step is beyond the stability limit of the scheme";
+      fail(os.str());
+    }
+  }
+  if (!(report.solve.relative_residual <= scene_.solver.residual_limit)) {
+    std::ostringstream os;
+    os << "solver residual " << report.solve.relative_residual << " above solver.residual_limit "
+       << scene_.solver.residual_limit;
+    fail(os.str());
+  }
+}
+
+StepReport Simulation::step() {
+  StepReport report;
+  rebuild_if_needed(report);
+  report.dt = choose_dt();
+
+  auto t0 = Clock::now();
+  assembler_->update_geometry(box_, x_, a_);
+  std::size_t worst = 0;
+  for (std::size_t p = 0; p < assembler_->pair_count(); ++p) {
+    const double overlap = -assembler_->geometry(p).h;
+    if (overlap > report.max_overlap) {
+      report.max_overlap = overlap;
+      worst = p;
+    }
+  }
+  if (report.max_overlap > kDivergentOverlap) {
+    const PairGeometry& g = assembler_->geometry(worst);
+    std::ostringstream os;
+    os << "step " << step_ << ", strain " << strain_ << ": base spheres " << g.i << " and " << g.j << " overlap by "
+       << report.max_overlap << " (limit " << kDivergentOverlap << ")";
+    throw DivergenceError(os.str());
+  }
+  AssemblyParameters params;
+  params.shear_rate = shear_rate_;
+  params.dt = report.dt;
+  params.implicit = scene_.time.scheme == Scheme::implicit;
+  const std::vector<Vec3>* external = external_.empty() ? nullptr : &external_;
+  assembler_->assemble(params, a_, velocity_, external);
+  seconds_.assembly += seconds_since(t0);
+
+  solve_into(report);
+  check_step(report);
+  int changed = assembler_->advance_histories(velocity_);
+  while (changed > 0 && scene_.contact && report.fixed_point_passes < scene_.contact->fixed_point_passes) {
+    // Redo the step from x^n with the stick/slip states the last solve found (DESIGN §5).
+    t0 = Clock::now();
+    assembler_->restart_step_keeping_states();
+    assembler_->assemble(params, a_, velocity_, external);
+    seconds_.assembly += seconds_since(t0);
+    solve_into(report);
+    check_step(report);
+    changed = assembler_->advance_histories(velocity_);
+    ++report.fixed_point_passes;
+  }
+
+  t0 = Clock::now();
+  stress_ = compute_stress(*assembler_, velocity_, box_.volume(), shear_rate_);
+  move(report.dt);
+  seconds_.other += seconds_since(t0);
+  ++step_;
+  return report;
+}
+
+void Simulation::move(double dt) {
+  std::vector<Vec3> nonaffine(x_.size());
+  for (std::size_t i = 0; i < x_.size(); ++i) {
+    nonaffine[i] = dt * velocity_.segment<3>(6 * i);
+    x_[i] += nonaffine[i] + Vec3(shear_rate_ * x_[i].y() * dt, 0, 0);
+  }
+  // Positions are end-of-step positions: wrap them with the end-of-step image offset.
+  const double dstrain = shear_rate_ * dt;
+  box_.advance_strain(dstrain);
+  for (Vec3& p : x_) p = box_.wrap(p);
+  strain_ += dstrain;
+  time_ += dt;
+  neighbours_->record_motion(nonaffine, dstrain);
+}
+
+}  // namespace stribeck

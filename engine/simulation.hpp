@@ -1,0 +1,93 @@
+// One sheared suspension advanced by the linearised implicit force balance of DESIGN §5.
+#pragma once
+
+#include <Eigen/Dense>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "assembly/assembler.hpp"
+#include "engine/stress.hpp"
+#include "geometry/configuration_generator.hpp"
+#include "geometry/neighbour_list.hpp"
+#include "io/scene.hpp"
+#include "solver/linear_solver.hpp"
+
+namespace stribeck {
+
+// A step that failed its checks (DESIGN §7): the message names step, strain and the worst pair.
+struct DivergenceError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct PhaseSeconds {
+  double neighbour = 0, assembly = 0, analysis = 0, factorization = 0, solve = 0, other = 0;
+  double total() const { return neighbour + assembly + analysis + factorization + solve + other; }
+};
+
+struct StepReport {
+  double dt = 0;
+  bool rebuilt = false;
+  bool analyzed = false;
+  int fixed_point_passes = 0;
+  SolveStats solve;
+  double max_overlap = 0;  // largest base-sphere overlap -h over listed pairs at the start of the step
+};
+
+class Simulation {
+ public:
+  Simulation(const Scene& scene, const Configuration& configuration);
+  ~Simulation();
+
+  StepReport step();
+
+  // Base-sphere overlap beyond which a step is declared divergent (DESIGN §7 "runaway overlap").
+  static constexpr double kDivergentOverlap = 0.1;
+  // Largest non-affine displacement in one step, in units of the smallest radius.
+  static constexpr double kDivergentDisplacement = 0.5;
+
+  const LeesEdwardsBox& box() const { return box_; }
+  const std::vector<Vec3>& positions() const { return x_; }
+  const std::vector<double>& radii() const { return a_; }
+  const Eigen::VectorXd& velocity() const { return velocity_; }  // V' of the last step
+  double strain() const { return strain_; }
+  double time() const { return time_; }
+  long steps() const { return step_; }
+  double shear_rate() const { return shear_rate_; }
+  const StressBreakdown& stress() const { return stress_; }
+  const PhaseSeconds& seconds() const { return seconds_; }
+  const Assembler& assembler() const { return *assembler_; }
+  const NeighbourList& neighbours() const { return *neighbours_; }
+  std::string solver_description() const { return solver_->describe(); }
+  long analyses() const { return analyses_; }
+
+  // For tests and drivers: extra force on each particle (e.g. a load), and a flow with γ̇ = 0.
+  void set_external_forces(std::vector<Vec3> f) { external_ = std::move(f); }
+  void set_shear_rate(double rate) { shear_rate_ = rate; }
+
+ private:
+  double choose_dt() const;
+  void rebuild_if_needed(StepReport& report);
+  void solve_into(StepReport& report);
+  void check_step(const StepReport& report) const;
+  void move(double dt);
+
+  Scene scene_;
+  LeesEdwardsBox box_;
+  std::vector<Vec3> x_;
+  std::vector<double> a_;
+  Eigen::VectorXd velocity_;
+  double strain_ = 0, time_ = 0, shear_rate_ = 0;
+  long step_ = 0;
+  long analyses_ = 0;
+  std::vector<InteractionPtr> components_;
+  std::unique_ptr<NeighbourList> neighbours_;
+  std::unique_ptr<Assembler> assembler_;
+  std::unique_ptr<LinearSolver> solver_;
+  std::vector<Vec3> external_;
+  StressBreakdown stress_;
+  PhaseSeconds seconds_;
+};
+
+}  // namespace stribeck

@@ -1,0 +1,123 @@
+// The resolved description of one run. Every field has the default of DESIGN.md; io/scene_reader
+// fills it from a TOML file plus command-line overrides and rejects anything it does not know.
+// Units (DESIGN §1): lengths in the small radius a, forces in F_r, time in 1/γ0, so γ̂ = shear_rate.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace stribeck {
+
+struct ParticlesSection {
+  int count = 0;                       // N; 0 = derive from box and volume_fraction
+  std::array<double, 3> box{0, 0, 0};  // L_x, L_y, L_z; 0 = derive from count and volume_fraction
+  double volume_fraction = 0.5;
+  std::vector<double> radii{1.0, 1.4};
+  std::vector<double> volume_shares{0.5, 0.5};
+  unsigned long seed = 1;
+  double min_gap = 0.02;               // smallest surface gap of the generated configuration (DESIGN §1: 2 h_r)
+  std::string configuration;           // optional file of "x y z radius" lines; box must then be given
+};
+
+struct FlowSection {
+  double shear_rate = 0.1;  // γ̂ = γ̇/γ0
+  double strain = 2.0;      // total strain of the run
+  double steady_from = 1.0; // averages over strain >= steady_from
+};
+
+enum class Scheme { implicit, explicit_ };
+
+struct TimeSection {
+  Scheme scheme = Scheme::implicit;
+  double max_displacement = 1e-3;  // largest |V'| dt per step, in a (DESIGN §5)
+  double dt = 0.0;                 // fixed step; 0 = adaptive from max_displacement
+  long max_steps = 100000000;      // safety net against a run that never reaches its strain
+};
+
+struct LubricationSection {
+  double regularization = 1e-3;  // δ in c = 1/(ξ+δ)
+  double cutoff = 0.5;           // ξ_max
+};
+
+// One exponential law F0 exp(-(h-h0)/ℓ) used as DLVO ([repulsion]) and non-DLVO ([nondlvo]).
+struct ExponentialRepulsionSection {
+  double force = 1.0;       // F0
+  double length = 0.04;     // ℓ
+  double onset = 0.02;      // h0: F = F0 for h <= h0
+  double range = 0.42;      // h_end: F = 0 beyond
+  bool derjaguin = false;   // multiply by 2 a_i a_j / (a_i + a_j)
+};
+
+struct VanDerWaalsSection {
+  double strength = 1e-3;  // F_A
+  double epsilon = 0.01;   // ε in a²
+  double offset = 0.01;    // h_r in (h - h_r)²
+  double range = 0.42;     // cut-off gap
+};
+
+enum class NormalLaw { hertz, linear };
+enum class FrictionLaw { none, constant, log_decay, brizmer, exponential };
+
+struct ContactSection {
+  NormalLaw normal = NormalLaw::hertz;
+  double kn = 1000.0;             // Hertz prefactor k_n, or linear stiffness k_n' for normal = "linear"
+  double asperity_height = 0.01;  // h_r
+  double delta_c = 0.0005;        // δ_c (default 0.05 h_r)
+  double kt = 0.0;                // tangential stiffness; 0 = k_n / δ_c
+  FrictionLaw friction = FrictionLaw::log_decay;
+  double mu = 1.0;                // for friction = "constant"
+  double mu_min = 0.0;
+  double mu_max = 1.0;
+  double log_a = 1.0 / 3.0;
+  double log_b = -0.2;
+  int fixed_point_passes = 0;     // extra re-assemblies while contacts change stick/slip state
+  int newton_iterations = 0;      // extra re-linearisations about the end-of-step state
+  double newton_tolerance = 1e-6;
+};
+
+enum class SolverBackend { cholmod, petsc };
+enum class Ordering { amd, metis };
+
+struct SolverSection {
+  SolverBackend backend = SolverBackend::cholmod;
+  Ordering ordering = Ordering::amd;
+  bool supernodal = true;
+  int threads = 1;                 // OpenMP and BLAS threads (DESIGN §7: 1 measured fastest)
+  double residual_limit = 1e-8;    // a solve whose relative residual exceeds this stops the run
+};
+
+struct NeighbourSection {
+  double skin = 0.3;  // Verlet skin; the matrix pattern is fixed between rebuilds
+};
+
+struct OutputSection {
+  std::string directory = "runs/default";
+  double sample_every = 0.01;    // strain between observable samples
+  double snapshot_every = 0.5;   // strain between particle snapshots
+};
+
+struct StressSection {
+  bool einstein = false;  // add 2.5 φ to η_r (DESIGN §6 [choice]: off)
+};
+
+struct Scene {
+  std::string source;  // file the scene came from (for messages)
+  ParticlesSection particles;
+  FlowSection flow;
+  TimeSection time;
+  NeighbourSection neighbour;
+  SolverSection solver;
+  OutputSection output;
+  StressSection stress;
+  // Interactions: present only when the scene names them.
+  std::optional<LubricationSection> lubrication;
+  std::optional<ExponentialRepulsionSection> repulsion;
+  std::optional<ExponentialRepulsionSection> nondlvo;
+  std::optional<VanDerWaalsSection> vdw;
+  std::optional<ContactSection> contact;
+  std::string resolved_toml;  // the fully resolved scene, as stored with the results
+};
+
+}  // namespace stribeck

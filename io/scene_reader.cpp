@@ -1,0 +1,795 @@
+// Schema-driven scene reader. Each section is a table of fields (key, accepted type and range, target
+// member, how to write it back) plus one `finish` function for the rules that involve several keys and
+// for defaults derived from other keys. The same tables drive validation, the "allowed keys" lists in
+// messages, the override parser and the resolved TOML, so adding a key is a one-line change.
+#include "io/scene_reader.hpp"
+
+#include <toml.hpp>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <utility>
+
+namespace stribeck {
+namespace {
+
+namespace fs = std::filesystem;
+using Value = toml::value;
+using Table = toml::table;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// ------------------------------------------------------------------------------------------------
+// Text of values: one spelling for messages and for the resolved scene.
+
+// Shortest decimal text that reads back to exactly x, so the resolved scene is lossless but readable;
+// fixed notation for moderate exponents and scientific otherwise, as Python's repr does.
+std::string shortest(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[400];  // a fixed-notation denormal needs ~330 characters; only the exponent decides if it is used
+  auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::scientific);
+  const std::string scientific(buf, r.ptr);
+  const int exponent = std::atoi(scientific.c_str() + scientific.find('e') + 1);
+  if (exponent < -4 || exponent >= 16) return scientific;
+  r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::fixed);
+  return std::string(buf, r.ptr);
+}
+
+// As shortest(), but always TOML float syntax ("2.0", not "2"), so integers and floats stay distinct.
+std::string toml_float(double x) {
+  std::string s = shortest(x);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string quote(const std::string& s) {
+  std::string out = "\"";
+  for (unsigned char ch : s) {
+    switch (ch) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      case '\r': out += "\\r"; break;
+      default:
+        if (ch < 0x20 || ch == 0x7f) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(ch));
+          out += buf;
+        } else {
+          out += static_cast<char>(ch);
+        }
+    }
+  }
+  return out + "\"";
+}
+
+std::string reals_text(const std::vector<double>& xs) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < xs.size(); ++i) out += (i ? ", " : "") + toml_float(xs[i]);
+  return out + "]";
+}
+
+std::string show(const Value& v) {
+  switch (v.type()) {
+    case toml::value_t::boolean: return v.as_boolean() ? "true" : "false";
+    case toml::value_t::integer: return std::to_string(v.as_integer());
+    case toml::value_t::floating: return toml_float(v.as_floating());
+    case toml::value_t::string: return quote(v.as_string().str);
+    case toml::value_t::array: {
+      std::string out = "[";
+      const auto& a = v.as_array();
+      for (std::size_t i = 0; i < a.size(); ++i) out += (i ? ", " : "") + show(a[i]);
+      return out + "]";
+    }
+    case toml::value_t::table: {
+      std::map<std::string, const Value*> sorted;  // unordered in toml11; sorted keeps messages stable
+      for (const auto& [k, x] : v.as_table()) sorted[k] = &x;
+      std::string out = "{";
+      for (const auto& [k, x] : sorted) out += (out.size() > 1 ? ", " : " ") + k + " = " + show(*x);
+      return out + (sorted.empty() ? "}" : " }");
+    }
+    default: {  // dates and times: never valid here, shown as TOML wrote them
+      std::string s = toml::format(v);
+      while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
+      return s;
+    }
+  }
+}
+
+std::string join(const std::vector<std::string>& items, const std::string& sep) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? sep : "") + items[i];
+  return out;
+}
+
+std::string trim(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) return "";
+  return s.substr(first, s.find_last_not_of(" \t\r\n") - first + 1);
+}
+
+// ------------------------------------------------------------------------------------------------
+// Where values came from, so that every message can point at the file line or the override to fix.
+
+struct Context {
+  std::string source;
+  fs::path scene_dir;                            // relative configuration paths in the file start here
+  std::map<std::string, std::string> overrides;  // "section.key" -> the override that set it last
+  std::map<std::string, std::string> section_overrides;  // section -> first override that named it
+  std::string section;                           // section being read
+  const Table* given = nullptr;                  // its keys as given (file + overrides)
+
+  bool has(const std::string& key) const { return given && given->count(key) != 0; }
+  bool from_override(const std::string& key) const { return overrides.count(section + "." + key) != 0; }
+
+  std::string origin(const std::string& key) const {
+    if (auto it = overrides.find(section + "." + key); it != overrides.end())
+      return " (from override '" + it->second + "')";
+    return has(key) ? "" : " (default)";
+  }
+  std::string describe(const std::string& key, const std::string& value) const {
+    return section + "." + key + " = " + value + origin(key);
+  }
+  [[noreturn]] void fail(const std::string& message) const { throw SceneError(source + ": " + message); }
+  [[noreturn]] void fail(const std::string& key, const std::string& value, const std::string& rule) const {
+    fail(describe(key, value) + ": " + rule);
+  }
+};
+
+// ------------------------------------------------------------------------------------------------
+// Accepted ranges.
+
+struct Range {
+  double lo = -kInf, hi = kInf;
+  bool lo_open = false, hi_open = false;
+
+  bool contains(double x) const {
+    return (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi);
+  }
+  // "> 0", ">= 0 and < 1", or "" for any finite value.
+  std::string text() const {
+    std::vector<std::string> parts;
+    if (lo > -kInf) parts.push_back((lo_open ? "> " : ">= ") + shortest(lo));
+    if (hi < kInf) parts.push_back((hi_open ? "< " : "<= ") + shortest(hi));
+    return join(parts, " and ");
+  }
+};
+
+Range any_real() { return {}; }
+Range above(double lo) { return {lo, kInf, true, false}; }
+Range at_least(double lo) { return {lo, kInf, false, false}; }
+Range between(double lo, bool lo_open, double hi, bool hi_open) { return {lo, hi, lo_open, hi_open}; }
+
+std::string with(const std::string& head, const std::string& tail) {
+  return tail.empty() ? head : head + " " + tail;
+}
+
+// Integers are welcome where a float is expected (`strain = 2`). Non-finite values make no sense for any
+// parameter here, and letting `inf` through would only move the failure into the run.
+bool to_real(const Value& v, double& x) {
+  if (v.is_floating()) x = v.as_floating();
+  else if (v.is_integer()) x = static_cast<double>(v.as_integer());
+  else return false;
+  return std::isfinite(x);
+}
+
+// ------------------------------------------------------------------------------------------------
+// Fields and sections.
+
+template <class S>
+struct Field {
+  std::string key;
+  bool takes_text = false;  // string or choice: an override value is taken verbatim unless it is a TOML string
+  std::function<void(const Value&, S&, const Context&)> read;  // validates and stores
+  std::function<std::string(const S&)> write;                  // TOML text for the resolved scene
+};
+
+template <class S>
+Field<S> real(std::string key, double S::*member, Range range) {
+  Field<S> f;
+  f.key = key;
+  f.read = [key, member, range](const Value& v, S& s, const Context& c) {
+    double x = 0;
+    if (!to_real(v, x)) c.fail(key, show(v), with("must be a finite float", range.text()));
+    if (!range.contains(x)) c.fail(key, show(v), "must be " + range.text());
+    s.*member = x;
+  };
+  f.write = [member](const S& s) { return toml_float(s.*member); };
+  return f;
+}
+
+// `zero_means` documents an out-of-range 0 that is accepted as "not given" (particles.count).
+template <class S, class I>
+Field<S> integer(std::string key, I S::*member, long long lo, std::string zero_means = "") {
+  Field<S> f;
+  f.key = key;
+  const long long hi = static_cast<long long>(
+      std::min<unsigned long long>(std::numeric_limits<I>::max(), std::numeric_limits<long long>::max()));
+  const std::string rule = ">= " + std::to_string(lo) + (zero_means.empty() ? "" : ", or 0 " + zero_means);
+  f.read = [key, member, lo, hi, rule, zero_means](const Value& v, S& s, const Context& c) {
+    if (!v.is_integer()) c.fail(key, show(v), "must be an integer " + rule);
+    const auto n = v.as_integer();
+    const bool zero_ok = !zero_means.empty() && n == 0;
+    if (!zero_ok && n < lo) c.fail(key, show(v), "must be " + rule);
+    if (n > hi) c.fail(key, show(v), "must be <= " + std::to_string(hi));
+    s.*member = static_cast<I>(n);
+  };
+  f.write = [member](const S& s) { return std::to_string(s.*member); };
+  return f;
+}
+
+template <class S>
+Field<S> flag(std::string key, bool S::*member) {
+  Field<S> f;
+  f.key = key;
+  f.read = [key, member](const Value& v, S& s, const Context& c) {
+    if (!v.is_boolean()) c.fail(key, show(v), "must be true or false");
+    s.*member = v.as_boolean();
+  };
+  f.write = [member](const S& s) { return std::string(s.*member ? "true" : "false"); };
+  return f;
+}
+
+template <class S, class E>
+Field<S> choice(std::string key, E S::*member, std::vector<std::pair<std::string, E>> names) {
+  Field<S> f;
+  f.key = key;
+  f.takes_text = true;
+  std::vector<std::string> quoted;
+  for (const auto& n : names) quoted.push_back(quote(n.first));
+  const std::string rule = "must be one of " + join(quoted, ", ");
+  f.read = [key, member, names, rule](const Value& v, S& s, const Context& c) {
+    if (v.is_string()) {
+      for (const auto& [name, e] : names)
+        if (name == v.as_string().str) {
+          s.*member = e;
+          return;
+        }
+    }
+    c.fail(key, show(v), rule);
+  };
+  f.write = [member, names](const S& s) {
+    for (const auto& [name, e] : names)
+      if (e == s.*member) return quote(name);
+    return std::string("\"?\"");  // unreachable: every enumerator is listed
+  };
+  return f;
+}
+
+template <class S>
+Field<S> text(std::string key, std::string S::*member, bool non_empty) {
+  Field<S> f;
+  f.key = key;
+  f.takes_text = true;
+  f.read = [key, member, non_empty](const Value& v, S& s, const Context& c) {
+    if (!v.is_string()) c.fail(key, show(v), non_empty ? "must be a non-empty string" : "must be a string");
+    if (non_empty && v.as_string().str.empty()) c.fail(key, show(v), "must be a non-empty string");
+    s.*member = v.as_string().str;
+  };
+  f.write = [member](const S& s) { return quote(s.*member); };
+  return f;
+}
+
+template <class S>
+Field<S> reals(std::string key, std::vector<double> S::*member, Range each) {
+  Field<S> f;
+  f.key = key;
+  const std::string rule = with("must be a non-empty array of finite floats", each.text());
+  f.read = [key, member, each, rule](const Value& v, S& s, const Context& c) {
+    if (!v.is_array() || v.as_array().empty()) c.fail(key, show(v), rule);
+    std::vector<double> xs;
+    for (const auto& element : v.as_array()) {
+      double x = 0;
+      if (!to_real(element, x) || !each.contains(x)) c.fail(key, show(v), rule);
+      xs.push_back(x);
+    }
+    s.*member = xs;
+  };
+  f.write = [member](const S& s) { return reals_text(s.*member); };
+  return f;
+}
+
+template <class S>
+struct Schema {
+  std::string name;
+  S defaults;
+  std::vector<Field<S>> fields;
+  // Rules that involve several keys, and defaults derived from other keys; run after all fields are read.
+  std::function<void(S&, const Context&)> finish = [](S&, const Context&) {};
+};
+
+// Type-erased section, so that the scene is a list of sections whatever their struct.
+struct Section {
+  std::string name;
+  bool interaction = false;  // optional: enabled by being named in the file or an override
+  std::vector<std::string> keys;
+  std::vector<std::string> text_keys;
+  std::function<void(const Table*, Scene&, Context&)> read;  // table == nullptr: section absent
+  std::function<void(const Scene&, std::ostream&)> write;    // writes nothing for a disabled interaction
+
+  bool takes_text(const std::string& key) const {
+    return std::find(text_keys.begin(), text_keys.end(), key) != text_keys.end();
+  }
+};
+
+template <class S>
+S read_fields(const Schema<S>& schema, const std::vector<std::string>& allowed, const Table* table, Context& c) {
+  c.section = schema.name;
+  c.given = table;
+  S s = schema.defaults;
+  if (table) {
+    std::vector<std::string> unknown;
+    for (const auto& kv : *table)
+      if (std::find(allowed.begin(), allowed.end(), kv.first) == allowed.end())
+        unknown.push_back(kv.first);
+    if (!unknown.empty()) {
+      const std::string key = *std::min_element(unknown.begin(), unknown.end());
+      const std::string where = c.from_override(key) ? c.origin(key) : "";
+      c.fail("unknown key " + schema.name + "." + key + where + "; allowed keys of [" + schema.name +
+             "]: " + join(allowed, ", "));
+    }
+    for (const auto& f : schema.fields)
+      if (auto it = table->find(f.key); it != table->end()) f.read(it->second, s, c);
+  }
+  schema.finish(s, c);
+  return s;
+}
+
+template <class S>
+void write_fields(const Schema<S>& schema, const S& s, std::ostream& out) {
+  out << "[" << schema.name << "]\n";
+  for (const auto& f : schema.fields) out << f.key << " = " << f.write(s) << "\n";
+  out << "\n";
+}
+
+template <class S>
+Section make_section(Schema<S> schema_value, bool interaction) {
+  Section section;
+  section.name = schema_value.name;
+  section.interaction = interaction;
+  for (const auto& f : schema_value.fields) {
+    section.keys.push_back(f.key);
+    if (f.takes_text) section.text_keys.push_back(f.key);
+  }
+  if (interaction) section.keys.push_back("enabled");
+  return section;
+}
+
+template <class S>
+Section always(Schema<S> schema_value, S Scene::*member) {
+  Section section = make_section(schema_value, false);
+  auto schema = std::make_shared<const Schema<S>>(std::move(schema_value));
+  section.read = [schema, member, keys = section.keys](const Table* t, Scene& scene, Context& c) {
+    scene.*member = read_fields(*schema, keys, t, c);
+  };
+  section.write = [schema, member](const Scene& scene, std::ostream& out) {
+    write_fields(*schema, scene.*member, out);
+  };
+  return section;
+}
+
+template <class S>
+Section interaction(Schema<S> schema_value, std::optional<S> Scene::*member) {
+  Section section = make_section(schema_value, true);
+  auto schema = std::make_shared<const Schema<S>>(std::move(schema_value));
+  section.read = [schema, member, keys = section.keys](const Table* t, Scene& scene, Context& c) {
+    (scene.*member).reset();
+    if (!t) return;
+    bool enabled = true;
+    if (auto it = t->find("enabled"); it != t->end()) {
+      c.section = schema->name;
+      c.given = t;
+      if (!it->second.is_boolean()) c.fail("enabled", show(it->second), "must be true or false");
+      enabled = it->second.as_boolean();
+    }
+    // Validated even when switched off: a typo should not wait until the day it is switched on.
+    S s = read_fields(*schema, keys, t, c);
+    if (enabled) scene.*member = std::move(s);
+  };
+  section.write = [schema, member](const Scene& scene, std::ostream& out) {
+    if (scene.*member) write_fields(*schema, *(scene.*member), out);
+  };
+  return section;
+}
+
+// ------------------------------------------------------------------------------------------------
+// The scene schema (DESIGN.md §1-§7 for meanings and defaults).
+
+Schema<ParticlesSection> particles_schema() {
+  using P = ParticlesSection;
+  Schema<P> s;
+  s.name = "particles";
+  Field<P> box;
+  box.key = "box";
+  box.read = [](const Value& v, P& p, const Context& c) {
+    const std::string rule =
+        "must be a positive float L (cubic box) or an array of 3 positive floats [Lx, Ly, Lz] "
+        "(0 = derive from particles.count and particles.volume_fraction)";
+    std::array<double, 3> b{0, 0, 0};
+    if (v.is_array()) {
+      if (v.as_array().size() != 3) c.fail("box", show(v), rule);
+      for (int i = 0; i < 3; ++i)
+        if (!to_real(v.as_array()[i], b[i])) c.fail("box", show(v), rule);
+    } else {
+      double l = 0;
+      if (!to_real(v, l)) c.fail("box", show(v), rule);
+      b = {l, l, l};
+    }
+    const bool all_zero = b[0] == 0 && b[1] == 0 && b[2] == 0;
+    const bool all_positive = b[0] > 0 && b[1] > 0 && b[2] > 0;
+    if (!all_zero && !all_positive) c.fail("box", show(v), rule);
+    p.box = b;
+  };
+  box.write = [](const P& p) { return reals_text({p.box[0], p.box[1], p.box[2]}); };
+
+  s.fields = {
+      integer("count", &P::count, 2, "to derive it from particles.box and particles.volume_fraction"),
+      box,
+      real("volume_fraction", &P::volume_fraction, between(0, true, 0.74, true)),
+      reals("radii", &P::radii, above(0)),
+      reals("volume_shares", &P::volume_shares, at_least(0)),
+      integer("seed", &P::seed, 0),
+      real("min_gap", &P::min_gap, at_least(0)),
+      text("configuration", &P::configuration, false),
+  };
+  s.finish = [](P& p, const Context& c) {
+    // Equal shares of every species, as in the paper's 50/50 mix, unless the scene says otherwise.
+    if (c.has("radii") && !c.has("volume_shares"))
+      p.volume_shares.assign(p.radii.size(), 1.0 / static_cast<double>(p.radii.size()));
+    if (p.volume_shares.size() != p.radii.size())
+      c.fail("volume_shares", reals_text(p.volume_shares),
+             "must have one entry per radius (particles.radii has " + std::to_string(p.radii.size()) + ")");
+    double sum = 0;
+    for (double x : p.volume_shares) sum += x;
+    if (std::abs(sum - 1.0) > 1e-9)
+      c.fail("volume_shares", reals_text(p.volume_shares), "must sum to 1 (within 1e-9), sums to " + shortest(sum));
+
+    const bool has_box = p.box[0] > 0;
+    const std::string count_text = c.describe("count", std::to_string(p.count));
+    const std::string box_text = c.describe("box", reals_text({p.box[0], p.box[1], p.box[2]}));
+    if (p.configuration.empty()) {
+      if (p.count > 0 && has_box)
+        c.fail(count_text + ", " + box_text + ": give particles.count or particles.box, not both");
+      if (p.count == 0 && !has_box)
+        c.fail("neither particles.count nor particles.box given: give one of them");
+    } else {
+      if (!has_box)
+        c.fail(c.describe("configuration", quote(p.configuration)) +
+               ": particles.box must be given with a configuration file");
+      // A path in the file is relative to the file; one typed on the command line, to where it was typed.
+      // Stored absolute so that the resolved scene means the same wherever it is read from.
+      fs::path path(p.configuration);
+      if (path.is_relative() && !c.from_override("configuration")) path = c.scene_dir / path;
+      std::error_code ec;
+      const fs::path absolute = fs::absolute(path, ec);
+      p.configuration = (ec ? path : absolute).lexically_normal().string();
+    }
+  };
+  return s;
+}
+
+Schema<FlowSection> flow_schema() {
+  using F = FlowSection;
+  Schema<F> s;
+  s.name = "flow";
+  s.fields = {
+      real("shear_rate", &F::shear_rate, above(0)),
+      real("strain", &F::strain, above(0)),
+      real("steady_from", &F::steady_from, at_least(0)),
+  };
+  s.finish = [](F& f, const Context& c) {
+    if (f.steady_from >= f.strain)
+      c.fail("steady_from", toml_float(f.steady_from),
+             "must be >= 0 and < flow.strain (" + shortest(f.strain) + ")");
+  };
+  return s;
+}
+
+Schema<TimeSection> time_schema() {
+  using T = TimeSection;
+  Schema<T> s;
+  s.name = "time";
+  s.fields = {
+      choice("scheme", &T::scheme, {{"implicit", Scheme::implicit}, {"explicit", Scheme::explicit_}}),
+      real("max_displacement", &T::max_displacement, between(0, true, 0.5, false)),
+      real("dt", &T::dt, at_least(0)),
+      integer("max_steps", &T::max_steps, 1),
+  };
+  return s;
+}
+
+Schema<LubricationSection> lubrication_schema() {
+  using L = LubricationSection;
+  Schema<L> s;
+  s.name = "lubrication";
+  s.fields = {
+      real("regularization", &L::regularization, between(0, true, 1, true)),
+      real("cutoff", &L::cutoff, between(0, true, 2, false)),
+  };
+  return s;
+}
+
+// DLVO and non-DLVO share the law and differ in defaults; DLVO's range follows its length unless given.
+Schema<ExponentialRepulsionSection> exponential_schema(std::string name, ExponentialRepulsionSection defaults,
+                                                       bool range_from_length) {
+  using E = ExponentialRepulsionSection;
+  Schema<E> s;
+  s.name = name;
+  s.defaults = defaults;
+  s.fields = {
+      real("force", &E::force, at_least(0)),
+      real("length", &E::length, above(0)),
+      real("onset", &E::onset, at_least(0)),
+      real("range", &E::range, above(0)),
+      flag("derjaguin", &E::derjaguin),
+  };
+  s.finish = [name, range_from_length](E& e, const Context& c) {
+    if (range_from_length && !c.has("range")) e.range = e.onset + 10.0 * e.length;
+    if (e.range <= e.onset)
+      c.fail("range", toml_float(e.range), "must be > " + name + ".onset (" + shortest(e.onset) + ")");
+  };
+  return s;
+}
+
+Schema<VanDerWaalsSection> vdw_schema() {
+  using W = VanDerWaalsSection;
+  Schema<W> s;
+  s.name = "vdw";
+  s.fields = {
+      real("strength", &W::strength, at_least(0)),
+      real("epsilon", &W::epsilon, above(0)),
+      real("offset", &W::offset, at_least(0)),
+      real("range", &W::range, above(0)),
+  };
+  return s;
+}
+
+Schema<ContactSection> contact_schema() {
+  using K = ContactSection;
+  Schema<K> s;
+  s.name = "contact";
+  // kt = 0 means k_n/δ_c; the resolved scene records the value actually used.
+  Field<K> kt = real("kt", &K::kt, at_least(0));
+  kt.write = [](const K& k) { return toml_float(k.kt > 0 ? k.kt : k.kn / k.delta_c); };
+  s.fields = {
+      choice("normal", &K::normal, {{"hertz", NormalLaw::hertz}, {"linear", NormalLaw::linear}}),
+      real("kn", &K::kn, above(0)),
+      real("asperity_height", &K::asperity_height, at_least(0)),
+      real("delta_c", &K::delta_c, above(0)),
+      kt,
+      choice("friction", &K::friction,
+             {{"none", FrictionLaw::none},
+              {"constant", FrictionLaw::constant},
+              {"log_decay", FrictionLaw::log_decay},
+              {"brizmer", FrictionLaw::brizmer},
+              {"exponential", FrictionLaw::exponential}}),
+      real("mu", &K::mu, at_least(0)),
+      real("mu_min", &K::mu_min, at_least(0)),
+      real("mu_max", &K::mu_max, at_least(0)),
+      real("log_a", &K::log_a, any_real()),
+      real("log_b", &K::log_b, any_real()),
+      integer("fixed_point_passes", &K::fixed_point_passes, 0),
+      integer("newton_iterations", &K::newton_iterations, 0),
+      real("newton_tolerance", &K::newton_tolerance, above(0)),
+  };
+  s.finish = [](K& k, const Context& c) {
+    if (!c.has("delta_c")) {
+      // Smooth spheres (h_r = 0) have no asperity scale to take δ_c from; the Hertz law and the default
+      // k_t = k_n/δ_c both need one, so it must be stated.
+      if (k.asperity_height == 0)
+        c.fail("contact.delta_c must be given (> 0) when contact.asperity_height = 0: its default, "
+               "0.05 * asperity_height, would be 0");
+      k.delta_c = 0.05 * k.asperity_height;
+    }
+    if (k.mu_max < k.mu_min)
+      c.fail("mu_max", toml_float(k.mu_max), "must be >= contact.mu_min (" + shortest(k.mu_min) + ")");
+    // A kt equal to its default reads back as the default, so a resolved scene gives the identical Scene.
+    if (k.kt == k.kn / k.delta_c) k.kt = 0;
+  };
+  return s;
+}
+
+Schema<SolverSection> solver_schema() {
+  using V = SolverSection;
+  Schema<V> s;
+  s.name = "solver";
+  s.fields = {
+      choice("backend", &V::backend, {{"cholmod", SolverBackend::cholmod}, {"petsc", SolverBackend::petsc}}),
+      choice("ordering", &V::ordering, {{"amd", Ordering::amd}, {"metis", Ordering::metis}}),
+      flag("supernodal", &V::supernodal),
+      integer("threads", &V::threads, 1),
+      real("residual_limit", &V::residual_limit, above(0)),
+  };
+  return s;
+}
+
+Schema<NeighbourSection> neighbour_schema() {
+  Schema<NeighbourSection> s;
+  s.name = "neighbour";
+  s.fields = {real("skin", &NeighbourSection::skin, between(0, true, 5, false))};
+  return s;
+}
+
+Schema<OutputSection> output_schema() {
+  using O = OutputSection;
+  Schema<O> s;
+  s.name = "output";
+  s.fields = {
+      text("directory", &O::directory, true),
+      real("sample_every", &O::sample_every, above(0)),
+      real("snapshot_every", &O::snapshot_every, above(0)),
+  };
+  return s;
+}
+
+Schema<StressSection> stress_schema() {
+  Schema<StressSection> s;
+  s.name = "stress";
+  s.fields = {flag("einstein", &StressSection::einstein)};
+  return s;
+}
+
+// In the order of the resolved scene.
+const std::vector<Section>& sections() {
+  static const std::vector<Section> all = [] {
+    ExponentialRepulsionSection dlvo;  // the struct defaults are DLVO's
+    ExponentialRepulsionSection hydration;
+    hydration.force = 10.0;
+    hydration.length = 1e-3;
+    hydration.onset = 0.01;
+    hydration.range = 0.02;
+    return std::vector<Section>{
+        always(particles_schema(), &Scene::particles),
+        always(flow_schema(), &Scene::flow),
+        always(time_schema(), &Scene::time),
+        always(neighbour_schema(), &Scene::neighbour),
+        always(solver_schema(), &Scene::solver),
+        always(output_schema(), &Scene::output),
+        always(stress_schema(), &Scene::stress),
+        interaction(lubrication_schema(), &Scene::lubrication),
+        interaction(exponential_schema("repulsion", dlvo, true), &Scene::repulsion),
+        interaction(exponential_schema("nondlvo", hydration, false), &Scene::nondlvo),
+        interaction(vdw_schema(), &Scene::vdw),
+        interaction(contact_schema(), &Scene::contact),
+    };
+  }();
+  return all;
+}
+
+const Section* find_section(const std::string& name) {
+  for (const auto& s : sections())
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+std::string section_list() {
+  std::vector<std::string> names;
+  for (const auto& s : sections()) names.push_back("[" + s.name + "]");
+  return join(names, ", ");
+}
+
+// ------------------------------------------------------------------------------------------------
+// Overrides, applied to the parsed table so they go through exactly the same checks as the file.
+
+bool is_bare_key(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char ch) {
+    return std::isalnum(ch) || ch == '_' || ch == '-';
+  });
+}
+
+// TOML first, so numbers, booleans and arrays keep their type; a bare word such as metis is not TOML and
+// is meant as a string. For string keys the text is taken verbatim (output.directory=2024 is a name).
+Value override_value(const std::string& text, bool takes_text) {
+  try {
+    std::istringstream in("v = " + text);
+    const Value doc = toml::parse(in, "override");
+    const auto& t = doc.as_table();
+    if (t.size() == 1 && t.count("v") != 0) {
+      const Value& v = t.at("v");
+      if (v.is_string() || !takes_text) return v;
+    }
+  } catch (const std::exception&) {
+    // not a TOML value: a bare string
+  }
+  return Value(text);
+}
+
+void apply_overrides(Value& root, const std::vector<std::string>& overrides, Context& c) {
+  for (const auto& o : overrides) {
+    const auto eq = o.find('=');
+    const std::string key = trim(o.substr(0, eq));
+    const auto dot = key.find('.');
+    if (eq == std::string::npos || dot == std::string::npos ||
+        !is_bare_key(key.substr(0, dot)) || !is_bare_key(key.substr(dot + 1)))
+      c.fail("override '" + o + "': expected section.key=value, e.g. flow.shear_rate=0.5");
+    const std::string section = key.substr(0, dot), name = key.substr(dot + 1);
+    const Section* known = find_section(section);
+    const Value value = override_value(trim(o.substr(eq + 1)), known && known->takes_text(name));
+
+    auto& top = root.as_table();
+    auto it = top.find(section);
+    if (it == top.end()) it = top.emplace(section, Value(Table{})).first;
+    if (!it->second.is_table())
+      c.fail("override '" + o + "': " + section + " = " + show(it->second) + " in the scene is not a section");
+    it->second.as_table()[name] = value;
+    c.overrides[key] = o;
+    c.section_overrides.emplace(section, o);
+  }
+}
+
+std::string resolve(const Scene& scene) {
+  std::ostringstream out;
+  out << "# Stribeck scene, fully resolved: every key of every section in use, defaults included.\n\n";
+  for (const auto& s : sections()) s.write(scene, out);
+  std::string text = out.str();
+  text.pop_back();  // one newline at the end, not a blank line
+  return text;
+}
+
+Scene build(Value root, const std::string& source, const std::vector<std::string>& overrides) {
+  Context c;
+  c.source = source;
+  c.scene_dir = fs::path(source).parent_path();
+  apply_overrides(root, overrides, c);
+
+  const Table& top = root.as_table();
+  std::map<std::string, const Value*> sorted;  // first problem in key order, whatever the hash order
+  for (const auto& [k, v] : top) sorted[k] = &v;
+  for (const auto& [k, v] : sorted) {
+    auto via = c.section_overrides.find(k);
+    const std::string where = via == c.section_overrides.end() ? "" : " (from override '" + via->second + "')";
+    if (!find_section(k)) {
+      if (v->is_table()) c.fail("unknown section [" + k + "]" + where + "; allowed sections: " + section_list());
+      c.fail("unknown top-level key " + k + " = " + show(*v) + "; keys belong in one of the sections " +
+             section_list());
+    }
+    if (!v->is_table()) c.fail(k + " = " + show(*v) + ": must be a section ([" + k + "])");
+  }
+
+  Scene scene;
+  scene.source = source;
+  for (const auto& s : sections()) {
+    auto it = top.find(s.name);
+    s.read(it == top.end() ? nullptr : &it->second.as_table(), scene, c);
+  }
+  scene.resolved_toml = resolve(scene);
+  return scene;
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& toml_text, const std::string& source,
+                  const std::vector<std::string>& overrides) {
+  Value root;
+  try {
+    std::istringstream in(toml_text);
+    root = toml::parse(in, source);
+  } catch (const std::exception& e) {  // toml::syntax_error, with line and column
+    throw SceneError(source + ": TOML syntax error: " + e.what());
+  }
+  return build(std::move(root), source, overrides);
+}
+
+Scene read_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  std::ifstream in;
+  if (!fs::is_directory(path, ec)) in.open(path, std::ios::binary);
+  if (!in.is_open()) throw SceneError("cannot open scene file '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scene(text.str(), path, overrides);
+}
+
+}  // namespace stribeck

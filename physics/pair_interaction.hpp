@@ -1,0 +1,75 @@
+// The contract between a physics component and the assembler (DESIGN §8). A component sees one pair
+// at a time and answers in scalars and 3-vectors: forces, the PSD stiffness it wants treated implicitly,
+// or hydrodynamic resistance scalars. It never sees a matrix; assembly/ turns answers into blocks.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "geometry/vec.hpp"
+#include "physics/resistance_functions.hpp"
+
+namespace stribeck {
+
+// Geometry of pair (i, j) under the Lees–Edwards minimum image (DESIGN §2).
+struct PairGeometry {
+  int i = 0, j = 0;
+  double ai = 1, aj = 1;
+  Vec3 d{0, 0, 0};   // x_j - x_i (nearest image)
+  Vec3 n{1, 0, 0};   // d / r, from i to j
+  double r = 0;
+  double h = 0;      // surface gap of the base spheres r - ai - aj
+  int shift = 0;     // Lees–Edwards image shift s of j
+};
+
+// Relative motion of the pair (total velocities, Lees–Edwards jump included).
+struct PairKinematics {
+  double normal = 0;     // n·(U_j - U_i): negative when approaching
+  Vec3 tangential{0, 0, 0};  // w = Q[(U_j - U_i) + n × (a_i Ω_i + a_j Ω_j)] (DESIGN §4)
+};
+
+// Per-pair state kept across steps for components with history (the tangential spring).
+struct ContactHistory {
+  Vec3 spring{0, 0, 0};  // ξ_t
+  bool in_contact = false;
+  bool sliding = false;
+};
+
+enum class StressGroup { hydrodynamic, contact, noncontact };
+
+// What one component contributes to one pair at the start of a step (state x^n).
+struct PairResponse {
+  double normal_force = 0;       // along n, positive = repulsive
+  double normal_stiffness = 0;   // dF/dδ >= 0, treated implicitly (0 = explicit)
+  Vec3 tangential_force{0, 0, 0};  // on i (j gets the opposite); torques follow DESIGN §4
+  double tangential_stiffness = 0; // k_t >= 0 for a sticking spring, treated implicitly
+  bool has_resistance = false;
+  LubricationScalars resistance;
+  bool active() const {
+    return has_resistance || normal_force != 0 || normal_stiffness != 0 || tangential_stiffness != 0 ||
+           tangential_force.squaredNorm() != 0;
+  }
+};
+
+class PairInteraction {
+ public:
+  virtual ~PairInteraction() = default;
+  virtual std::string name() const = 0;  // key in outputs, e.g. "lubrication", "dlvo"
+  virtual StressGroup group() const = 0;
+  // Largest surface gap at which the component acts for radii (ai, aj): sets the neighbour range.
+  virtual double range(double ai, double aj) const = 0;
+  virtual bool has_history() const { return false; }
+  // `previous` is the pair's relative motion over the last step (used to predict new contacts).
+  virtual PairResponse evaluate(const PairGeometry& g, const PairKinematics& previous, double dt,
+                                ContactHistory& history) const = 0;
+  // After the solve: update the history with the solved motion. Returns true when the pair changed
+  // between sticking and sliding (the fixed-point passes of DESIGN §5 re-assemble while any does).
+  virtual bool advance(const PairGeometry& g, const PairKinematics& solved, double dt, const PairResponse& r,
+                       ContactHistory& history) const {
+    return false;
+  }
+};
+
+using InteractionPtr = std::unique_ptr<PairInteraction>;
+
+}  // namespace stribeck

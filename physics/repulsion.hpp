@@ -1,0 +1,28 @@
+// Exponential repulsion as a component: one class, two scene sections ("repulsion" → "dlvo",
+// "nondlvo" → "nondlvo"), both non-contact forces with implicit stiffness F/ℓ (DESIGN §4–5).
+#pragma once
+#include "physics/exponential_repulsion.hpp"
+#include "physics/pair_interaction.hpp"
+
+namespace stribeck {
+
+class ExponentialRepulsion final : public PairInteraction {
+ public:
+  ExponentialRepulsion(std::string name, const ExponentialRepulsionParameters& p) : name_(std::move(name)), p_(p) {}
+  std::string name() const override { return name_; }
+  StressGroup group() const override { return StressGroup::noncontact; }
+  double range(double, double) const override { return p_.range; }
+  PairResponse evaluate(const PairGeometry& g, const PairKinematics&, double, ContactHistory&) const override {
+    const ForceLaw f = exponential_repulsion(g.h, g.ai, g.aj, p_);
+    PairResponse r;
+    r.normal_force = f.force;
+    r.normal_stiffness = f.stiffness;
+    return r;
+  }
+
+ private:
+  std::string name_;
+  ExponentialRepulsionParameters p_;
+};
+
+}  // namespace stribeck

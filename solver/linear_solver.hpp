@@ -1,0 +1,32 @@
+// The one interface every linear-algebra backend implements: solve A x = b for SPD A.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "solver/symmetric_matrix.hpp"
+
+namespace stribeck {
+
+struct SolveStats {
+  bool analyzed = false;       // symbolic analysis redone this call
+  bool fell_back = false;      // supernodal factorization failed, simplicial used
+  int iterations = 0;          // iterative backends
+  double relative_residual = 0;  // |b - A x| / |b|, measured, not estimated
+  double seconds_analysis = 0;
+  double seconds_factorization = 0;
+  double seconds_solve = 0;
+};
+
+class LinearSolver {
+ public:
+  virtual ~LinearSolver() = default;
+  virtual std::string describe() const = 0;
+  // x holds a starting guess on entry for iterative backends; it is overwritten with the solution.
+  virtual SolveStats solve(const SymmetricCsc& A, const double* b, double* x) = 0;
+};
+
+// |b - A x| / |b| (1 when b = 0 and x != 0 is not a solution; 0 when both vanish).
+double relative_residual(const SymmetricCsc& A, const double* b, const double* x);
+
+}  // namespace stribeck

@@ -1,0 +1,16 @@
+#include "solver/symmetric_matrix.hpp"
+
+namespace stribeck {
+
+void SymmetricCsc::multiply(const double* x, double* y) const {
+  for (int r = 0; r < n; ++r) y[r] = 0;
+  for (int c = 0; c < n; ++c) {
+    for (int k = colptr[c]; k < colptr[c + 1]; ++k) {
+      const int r = rowind[k];
+      y[r] += values[k] * x[c];
+      if (r != c) y[c] += values[k] * x[r];
+    }
+  }
+}
+
+}  // namespace stribeck

@@ -1,0 +1,326 @@
+// io/scene_reader: values, defaults, resolved-scene round trip, overrides, and one malformed scene per
+// rule in tests/data/bad_scenes/ (each names the expected message in its first line).
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "io/scene_reader.hpp"
+
+namespace fs = std::filesystem;
+using namespace stribeck;
+using Catch::Matchers::Contains;
+using Catch::Matchers::StartsWith;
+
+namespace {
+
+const std::string kData = std::string(STRIBECK_SOURCE_DIR) + "/tests/data";
+const std::string kGood = kData + "/good_scene.toml";
+
+// Field-by-field equality, so a round trip that loses or changes any value fails (exact, not approximate:
+// the resolved scene is meant to be lossless).
+auto tie(const ParticlesSection& s) {
+  return std::tie(s.count, s.box, s.volume_fraction, s.radii, s.volume_shares, s.seed, s.min_gap, s.configuration);
+}
+auto tie(const FlowSection& s) { return std::tie(s.shear_rate, s.strain, s.steady_from); }
+auto tie(const TimeSection& s) { return std::tie(s.scheme, s.max_displacement, s.dt, s.max_steps); }
+auto tie(const LubricationSection& s) { return std::tie(s.regularization, s.cutoff); }
+auto tie(const ExponentialRepulsionSection& s) {
+  return std::tie(s.force, s.length, s.onset, s.range, s.derjaguin);
+}
+auto tie(const VanDerWaalsSection& s) { return std::tie(s.strength, s.epsilon, s.offset, s.range); }
+auto tie(const ContactSection& s) {
+  return std::tie(s.normal, s.kn, s.asperity_height, s.delta_c, s.kt, s.friction, s.mu, s.mu_min, s.mu_max,
+                  s.log_a, s.log_b, s.fixed_point_passes, s.newton_iterations, s.newton_tolerance);
+}
+auto tie(const SolverSection& s) {
+  return std::tie(s.backend, s.ordering, s.supernodal, s.threads, s.residual_limit);
+}
+auto tie(const NeighbourSection& s) { return std::tie(s.skin); }
+auto tie(const OutputSection& s) { return std::tie(s.directory, s.sample_every, s.snapshot_every); }
+auto tie(const StressSection& s) { return std::tie(s.einstein); }
+
+template <class S>
+bool same(const S& a, const S& b) {
+  return tie(a) == tie(b);
+}
+template <class S>
+bool same(const std::optional<S>& a, const std::optional<S>& b) {
+  return a.has_value() == b.has_value() && (!a || same(*a, *b));
+}
+
+void require_same_values(const Scene& a, const Scene& b) {
+  CHECK(same(a.particles, b.particles));
+  CHECK(same(a.flow, b.flow));
+  CHECK(same(a.time, b.time));
+  CHECK(same(a.neighbour, b.neighbour));
+  CHECK(same(a.solver, b.solver));
+  CHECK(same(a.output, b.output));
+  CHECK(same(a.stress, b.stress));
+  CHECK(same(a.lubrication, b.lubrication));
+  CHECK(same(a.repulsion, b.repulsion));
+  CHECK(same(a.nondlvo, b.nondlvo));
+  CHECK(same(a.vdw, b.vdw));
+  CHECK(same(a.contact, b.contact));
+}
+
+void require_round_trip(const Scene& scene) {
+  INFO(scene.resolved_toml);
+  const Scene again = parse_scene(scene.resolved_toml, "resolved.toml");
+  CHECK(again.resolved_toml == scene.resolved_toml);
+  require_same_values(scene, again);
+}
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  FAIL_CHECK("no SceneError thrown");
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("the good scene parses with the values it states", "[scene]") {
+  const Scene s = read_scene(kGood);
+  CHECK(s.source == kGood);
+
+  CHECK(s.particles.count == 0);
+  CHECK(s.particles.box == std::array<double, 3>{15, 15, 15});
+  CHECK(s.particles.volume_fraction == 0.57);
+  CHECK(s.particles.radii == std::vector<double>{1.0, 1.4});
+  CHECK(s.particles.volume_shares == std::vector<double>{0.5, 0.5});
+  CHECK(s.particles.seed == 42);
+  CHECK(s.particles.configuration.empty());
+
+  CHECK(s.flow.shear_rate == 0.05);
+  CHECK(s.flow.strain == 4.0);
+  CHECK(s.flow.steady_from == 1.5);
+
+  CHECK(s.time.scheme == Scheme::implicit);
+  CHECK(s.time.max_displacement == 2e-3);
+  CHECK(s.time.dt == 0.0);
+  CHECK(s.time.max_steps == 5000000);
+
+  CHECK(s.solver.backend == SolverBackend::cholmod);
+  CHECK(s.solver.ordering == Ordering::metis);
+  CHECK_FALSE(s.solver.supernodal);
+  CHECK(s.solver.threads == 2);
+  CHECK(s.solver.residual_limit == 1e-8);
+
+  CHECK(s.output.directory == "runs/good");
+  CHECK(s.output.sample_every == 0.02);
+  CHECK(s.output.snapshot_every == 0.5);
+
+  REQUIRE(s.lubrication);
+  CHECK(s.lubrication->regularization == 1e-3);
+  CHECK(s.lubrication->cutoff == 0.5);
+
+  REQUIRE(s.repulsion);
+  CHECK(s.repulsion->force == 1.0);
+  CHECK(s.repulsion->length == 0.05);
+  CHECK(s.repulsion->onset == 0.02);
+  CHECK(s.repulsion->range == Approx(0.52));  // onset + 10 length
+  CHECK_FALSE(s.repulsion->derjaguin);
+
+  REQUIRE(s.nondlvo);
+  CHECK(s.nondlvo->force == 20.0);
+  CHECK(s.nondlvo->length == 1e-3);
+  CHECK(s.nondlvo->onset == 0.01);
+  CHECK(s.nondlvo->range == 0.02);
+
+  REQUIRE(s.contact);
+  CHECK(s.contact->normal == NormalLaw::hertz);
+  CHECK(s.contact->kn == 2000.0);
+  CHECK(s.contact->delta_c == Approx(5e-4));
+  CHECK(s.contact->kt == 0.0);  // default: k_n / δ_c, computed by the contact law
+  CHECK(s.contact->friction == FrictionLaw::brizmer);
+  CHECK(s.contact->mu_min == 0.0);
+  CHECK(s.contact->mu_max == 0.8);
+  CHECK(s.contact->fixed_point_passes == 2);
+
+  CHECK_FALSE(s.vdw);  // named with enabled = false
+}
+
+TEST_CASE("omitted sections and keys take the documented defaults", "[scene]") {
+  const Scene s = parse_scene("[particles]\ncount = 314\n", "minimal.toml");
+  const Scene d;  // the struct defaults are DESIGN.md's
+  CHECK(s.particles.count == 314);
+  CHECK(s.particles.box == std::array<double, 3>{0, 0, 0});
+  CHECK(same(s.flow, d.flow));
+  CHECK(same(s.time, d.time));
+  CHECK(same(s.neighbour, d.neighbour));
+  CHECK(same(s.solver, d.solver));
+  CHECK(same(s.output, d.output));
+  CHECK(same(s.stress, d.stress));
+  CHECK_FALSE(s.lubrication);
+  CHECK_FALSE(s.repulsion);
+  CHECK_FALSE(s.nondlvo);
+  CHECK_FALSE(s.vdw);
+  CHECK_FALSE(s.contact);
+
+  SECTION("an empty interaction section enables it with its defaults") {
+    const Scene e = parse_scene("[particles]\ncount = 314\n[lubrication]\n[repulsion]\n[nondlvo]\n[vdw]\n[contact]\n",
+                                "empty_sections.toml");
+    REQUIRE(e.lubrication);
+    CHECK(same(*e.lubrication, LubricationSection{}));
+    REQUIRE(e.repulsion);
+    CHECK(e.repulsion->force == 1.0);
+    CHECK(e.repulsion->length == 0.04);
+    CHECK(e.repulsion->onset == 0.02);
+    CHECK(e.repulsion->range == Approx(0.42));
+    REQUIRE(e.nondlvo);
+    CHECK(e.nondlvo->force == 10.0);
+    CHECK(e.nondlvo->length == 1e-3);
+    CHECK(e.nondlvo->onset == 0.01);
+    CHECK(e.nondlvo->range == 0.02);
+    REQUIRE(e.vdw);
+    CHECK(same(*e.vdw, VanDerWaalsSection{}));
+    REQUIRE(e.contact);
+    CHECK(e.contact->delta_c == Approx(0.05 * 0.01));
+    CHECK(e.contact->kt == 0.0);
+    CHECK(e.contact->friction == FrictionLaw::log_decay);
+    CHECK(e.contact->log_a == Approx(1.0 / 3.0));
+  }
+
+  SECTION("radii without volume_shares get equal shares") {
+    const Scene e = parse_scene("[particles]\ncount = 30\nradii = [1, 1.2, 1.4]\n", "three.toml");
+    REQUIRE(e.particles.volume_shares.size() == 3);
+    CHECK(e.particles.volume_shares[0] == Approx(1.0 / 3.0));
+  }
+
+  SECTION("smooth spheres: delta_c given directly") {
+    const Scene e = parse_scene("[particles]\ncount = 30\n[contact]\nasperity_height = 0\ndelta_c = 1e-4\n", "smooth.toml");
+    REQUIRE(e.contact);
+    CHECK(e.contact->asperity_height == 0.0);
+    CHECK(e.contact->delta_c == 1e-4);
+  }
+}
+
+TEST_CASE("the resolved scene reads back to the identical scene", "[scene]") {
+  SECTION("good scene") {
+    const Scene s = read_scene(kGood);
+    CHECK_THAT(s.resolved_toml, Contains("[contact]") && Contains("kt = 4000000.0") &&
+                                    Contains("box = [15.0, 15.0, 15.0]") && Contains("ordering = \"metis\""));
+    CHECK_THAT(s.resolved_toml, !Contains("[vdw]") && !Contains("enabled"));
+    require_round_trip(s);
+  }
+  SECTION("defaults only") { require_round_trip(parse_scene("[particles]\ncount = 314\n", "minimal.toml")); }
+  SECTION("every interaction, awkward values") {
+    const Scene s = parse_scene(
+        "[particles]\nbox = [12.5, 13, 0.1]\nradii = [1, 1.2, 1.4]\nvolume_shares = [0.2, 0.3, 0.5]\n"
+        "configuration = \"start.xyz\"\nseed = 0\n"
+        "[flow]\nshear_rate = 0.1\nstrain = 3.3\nsteady_from = 0.7\n"
+        "[time]\nscheme = \"explicit\"\ndt = 1e-7\n"
+        "[output]\ndirectory = \"runs/with \\\"quotes\\\"\\tand tab\"\n"
+        "[lubrication]\n[repulsion]\nderjaguin = true\nrange = 0.3\n[nondlvo]\n[vdw]\noffset = 0\n"
+        "[contact]\nnormal = \"linear\"\nkt = 123.456\nlog_b = -0.123456789012345\nmu_min = 0.1\n",
+        "cases/awkward.toml");
+    CHECK(s.particles.configuration == (fs::absolute("cases") / "start.xyz").lexically_normal().string());
+    CHECK(s.output.directory == "runs/with \"quotes\"\tand tab");
+    REQUIRE(s.contact);
+    CHECK(s.contact->kt == 123.456);
+    require_round_trip(s);
+  }
+}
+
+TEST_CASE("overrides change values and enable sections", "[scene]") {
+  SECTION("values of every type, bare and quoted strings") {
+    const Scene s = read_scene(kGood, {"flow.shear_rate=2.5", "solver.ordering=amd", "time.scheme=\"explicit\"",
+                                       "solver.threads = 1", "stress.einstein=true", "output.directory=runs/x y",
+                                       "particles.radii=[1, 2]", "flow.shear_rate=3"});
+    CHECK(s.flow.shear_rate == 3.0);  // the later override wins
+    CHECK(s.solver.ordering == Ordering::amd);
+    CHECK(s.time.scheme == Scheme::explicit_);
+    CHECK(s.solver.threads == 1);
+    CHECK(s.stress.einstein);
+    CHECK(s.output.directory == "runs/x y");
+    CHECK(s.particles.radii == std::vector<double>{1, 2});
+    require_round_trip(s);
+  }
+  SECTION("a string key takes the text verbatim even when it looks like a number") {
+    const Scene s = read_scene(kGood, {"output.directory=2024"});
+    CHECK(s.output.directory == "2024");
+  }
+  SECTION("box as a number or an array") {
+    const Scene cubic = parse_scene("[particles]\ncount = 314\n", "x.toml", {"particles.count=0", "particles.box=15"});
+    CHECK(cubic.particles.box == std::array<double, 3>{15, 15, 15});
+    const Scene b = read_scene(kGood, {"particles.box=[15,15,20]"});
+    CHECK(b.particles.box == std::array<double, 3>{15, 15, 20});
+  }
+  SECTION("naming a key enables an interaction; enabled=false disables one") {
+    const Scene s = read_scene(kGood, {"vdw.enabled=true", "contact.enabled=false"});
+    REQUIRE(s.vdw);
+    CHECK(s.vdw->strength == 2e-3);
+    CHECK_FALSE(s.contact);
+    const Scene m = parse_scene("[particles]\ncount = 314\n", "x.toml", {"nondlvo.force=5"});
+    REQUIRE(m.nondlvo);
+    CHECK(m.nondlvo->force == 5.0);
+    CHECK(m.nondlvo->range == 0.02);
+  }
+  SECTION("an override value is validated like a file value") {
+    const std::string msg = message_of([] { read_scene(kGood, {"flow.shear_rate=-1"}); });
+    CHECK_THAT(msg, Contains("good_scene.toml") && Contains("flow.shear_rate = -1") &&
+                        Contains("override 'flow.shear_rate=-1'") && Contains("must be > 0"));
+    const std::string bad_choice = message_of([] { read_scene(kGood, {"solver.ordering=colamd"}); });
+    CHECK_THAT(bad_choice, Contains("solver.ordering = \"colamd\"") && Contains("\"amd\", \"metis\""));
+  }
+}
+
+TEST_CASE("malformed overrides are rejected, naming the override", "[scene]") {
+  struct Case {
+    std::string override_text, expect;
+  };
+  const std::vector<Case> cases = {
+      {"flow.shear_rate", "override 'flow.shear_rate': expected section.key=value"},
+      {"shear_rate=1", "override 'shear_rate=1': expected section.key=value"},
+      {"flow.shear.rate=1", "override 'flow.shear.rate=1': expected section.key=value"},
+      {".shear_rate=1", "override '.shear_rate=1': expected section.key=value"},
+      {"solver.foo=1", "unknown key solver.foo (from override 'solver.foo=1'); allowed keys of [solver]: backend"},
+      {"flows.shear_rate=1", "unknown section [flows] (from override 'flows.shear_rate=1')"},
+      {"flow.enabled=false", "unknown key flow.enabled"},
+  };
+  for (const auto& c : cases) {
+    INFO(c.override_text);
+    const std::string msg = message_of([&] { read_scene(kGood, {c.override_text}); });
+    CHECK_THAT(msg, Contains(c.expect) && Contains("good_scene.toml"));
+  }
+}
+
+TEST_CASE("a missing scene file is reported", "[scene]") {
+  const std::string missing = kData + "/no_such_scene.toml";
+  CHECK_THAT(message_of([&] { read_scene(missing); }), Contains("cannot open scene file '" + missing + "'"));
+  CHECK_THAT(message_of([&] { read_scene(kData); }), Contains("cannot open scene file"));
+}
+
+TEST_CASE("syntax errors carry toml11's line information", "[scene]") {
+  const std::string msg = message_of([] { parse_scene("[flow]\nshear_rate = 1\nstrain = = 2\n", "cases/x.toml"); });
+  CHECK_THAT(msg, StartsWith("cases/x.toml: TOML syntax error") && Contains(" 3 | strain = = 2"));
+}
+
+TEST_CASE("every malformed scene is rejected with its expected message", "[scene]") {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(kData + "/bad_scenes"))
+    if (entry.path().extension() == ".toml") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  REQUIRE(files.size() >= 12);
+
+  for (const auto& file : files) {
+    std::ifstream in(file);
+    std::string first;
+    std::getline(in, first);
+    const std::string tag = "# expect: ";
+    INFO(file.filename().string());
+    REQUIRE(first.rfind(tag, 0) == 0);
+    const std::string expect = first.substr(tag.size());
+    const std::string msg = message_of([&] { read_scene(file.string()); });
+    CHECK_THAT(msg, Contains(expect) && Contains(file.filename().string()));
+  }
+}
