@@ -89,6 +89,8 @@ std::vector<int> apportion(const std::vector<double>& fractions, int total) {
     remainder[k] = ideal - counts[k];
     assigned += counts[k];
   }
+  // The fractions sum to 1 only to rounding; an overshoot would be a bug worth hearing about.
+  if (assigned > total) fail("internal error: apportionment of " + std::to_string(total) + " overshoots");
   std::vector<std::size_t> order(fractions.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return remainder[a] > remainder[b]; });
@@ -255,11 +257,11 @@ class OverlapRelaxer {
         }
       } else {
         // Uphill: step back half a step (FIRE 2.0, Guénolé et al. 2020), stop, and restart cautiously.
+        for (std::size_t i = 0; i < x_.size(); ++i) x_[i] -= 0.5 * dt * v_[i];
+        std::fill(v_.begin(), v_.end(), Vec3::Zero());
         steps_downhill = 0;
         dt = std::max(dt * kDtShrink, kDtMin);
         alpha = kAlphaStart;
-        for (std::size_t i = 0; i < x_.size(); ++i) x_[i] -= 0.5 * dt * v_[i];
-        std::fill(v_.begin(), v_.end(), Vec3::Zero());
       }
       advance(dt, alpha);
     }

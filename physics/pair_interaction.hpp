@@ -33,6 +33,7 @@ struct ContactHistory {
   Vec3 spring{0, 0, 0};  // ξ_t
   bool in_contact = false;
   bool sliding = false;
+  double mu = 0;  // friction coefficient at the start of the step (for the μ histogram)
 };
 
 enum class StressGroup { hydrodynamic, contact, noncontact };

@@ -4,6 +4,7 @@
 #include "assembly/assembler.hpp"
 #include "engine/interactions.hpp"
 #include "geometry/configuration_generator.hpp"
+#include "physics/exponential_repulsion.hpp"
 #include "solver/cholmod_solver.hpp"
 #include "test_support.hpp"
 

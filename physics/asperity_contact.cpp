@@ -1,0 +1,74 @@
+#include "physics/asperity_contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace stribeck {
+
+namespace {
+// Keeps ξ_t in the current tangent plane at its length as n turns (DESIGN §4).
+void rotate_into_plane(Vec3& spring, const Vec3& n) {
+  const double length = spring.norm();
+  if (length == 0) return;
+  Vec3 t = spring - spring.dot(n) * n;
+  const double tl = t.norm();
+  spring = tl > 0 ? Vec3(t * (length / tl)) : Vec3::Zero();
+}
+}  // namespace
+
+PairResponse AsperityContact::evaluate(const PairGeometry& g, const PairKinematics& previous, double dt,
+                                       ContactHistory& history) const {
+  PairResponse r;
+  const double delta = p_.asperity_height - g.h;
+  // New-contact rule (DESIGN §5): k'_n vanishes at δ = 0, so a pair that approaches resists with the secant
+  // slope to the deformation it is predicted to reach within the step; convex laws make that slope the
+  // better of the two whenever the pair is approaching.
+  const double predicted = delta - dt * previous.normal;
+  const ForceLaw now = normal_contact_force(delta, p_.normal);
+  if (predicted > delta && predicted > 0) {
+    const ForceLaw ahead = normal_contact_force(predicted, p_.normal);
+    r.normal_stiffness = std::max(now.stiffness, (ahead.force - now.force) / (predicted - delta));
+  } else {
+    r.normal_stiffness = now.stiffness;
+  }
+  r.normal_force = now.force;
+  if (delta <= 0) {
+    history = ContactHistory{};
+    return r;
+  }
+  history.in_contact = true;
+  rotate_into_plane(history.spring, g.n);
+  const double X = std::pow(delta / p_.normal.delta_c, 1.5);
+  const double lambda_c = p_.asperity_height > 0 ? g.h / p_.asperity_height : 0.0;
+  history.mu = friction_coefficient(p_.friction, X, lambda_c);
+  const double limit = history.mu * now.force;
+  if (p_.kt * history.spring.norm() > limit) {
+    history.spring *= limit / (p_.kt * history.spring.norm());
+    history.sliding = true;
+  }
+  if (history.sliding) {
+    // Sliding: the full Coulomb force along the spring, explicit (DESIGN §5 return mapping).
+    const double length = history.spring.norm();
+    if (length > 0) r.tangential_force = history.spring * (limit / length);
+  } else {
+    r.tangential_force = p_.kt * history.spring;
+    r.tangential_stiffness = p_.kt;
+  }
+  return r;
+}
+
+bool AsperityContact::advance(const PairGeometry& g, const PairKinematics& solved, double dt, const PairResponse& r,
+                              ContactHistory& history) const {
+  if (!history.in_contact) return false;
+  const bool was_sliding = history.sliding;
+  history.spring += dt * solved.tangential;
+  rotate_into_plane(history.spring, g.n);
+  const double end_force = std::max(0.0, r.normal_force - dt * r.normal_stiffness * solved.normal);
+  const double limit = history.mu * end_force;
+  const double trial = p_.kt * history.spring.norm();
+  history.sliding = trial > limit;
+  if (history.sliding && trial > 0) history.spring *= limit / trial;
+  return history.sliding != was_sliding;
+}
+
+}  // namespace stribeck

@@ -1,0 +1,35 @@
+#include "physics/friction_law.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace stribeck {
+
+double friction_coefficient_unclamped(const FrictionParameters& p, double X, double lambda_c) {
+  switch (p.law) {
+    case FrictionLawKind::none: return 0.0;
+    case FrictionLawKind::constant: return p.mu;
+    case FrictionLawKind::log_decay:
+      // Diverges as X → 0 (a barely touching asperity): +∞ is what the clamp is for.
+      return X > 0 ? -p.log_a * std::log(X) + p.log_b : std::numeric_limits<double>::infinity();
+    case FrictionLawKind::brizmer: {
+      const double z = 0.27 * std::pow(std::max(X, 0.0), 0.35);
+      return z > 0 ? 0.27 / std::tanh(z) : std::numeric_limits<double>::infinity();
+    }
+    case FrictionLawKind::exponential: {
+      // λ_c = h/h_r in [0, 1): 0 when the base spheres touch, → 1 at first asperity contact.
+      const double l = std::min(std::max(lambda_c, 0.0), 1.0);
+      if (l >= 1.0) return 1.0;
+      return 1.0 - std::exp(-l * l / (1.0 - l));
+    }
+  }
+  return 0.0;
+}
+
+double friction_coefficient(const FrictionParameters& p, double X, double lambda_c) {
+  if (p.law == FrictionLawKind::none) return 0.0;
+  return std::min(p.mu_max, std::max(p.mu_min, friction_coefficient_unclamped(p, X, lambda_c)));
+}
+
+}  // namespace stribeck

@@ -1,0 +1,24 @@
+// van der Waals attraction as a component: explicit, non-contact (DESIGN §4–5).
+#pragma once
+#include "physics/contact_laws.hpp"
+#include "physics/pair_interaction.hpp"
+
+namespace stribeck {
+
+class VanDerWaalsAttraction final : public PairInteraction {
+ public:
+  explicit VanDerWaalsAttraction(const VanDerWaalsParameters& p) : p_(p) {}
+  std::string name() const override { return "vdw"; }
+  StressGroup group() const override { return StressGroup::noncontact; }
+  double range(double, double) const override { return p_.range; }
+  PairResponse evaluate(const PairGeometry& g, const PairKinematics&, double, ContactHistory&) const override {
+    PairResponse r;
+    r.normal_force = van_der_waals(g.h, p_).force;
+    return r;
+  }
+
+ private:
+  VanDerWaalsParameters p_;
+};
+
+}  // namespace stribeck
