@@ -51,7 +51,7 @@ Vector12 Assembler::gather(std::size_t p, const Eigen::VectorXd& v) const {
 }
 
 void Assembler::assemble(const AssemblyParameters& params, const std::vector<double>& radii,
-                         const Eigen::VectorXd& previous, const std::vector<Vec3>* external) {
+                         const Eigen::VectorXd& previous, const Eigen::VectorXd* external) {
   params_ = params;
   pattern_.zero_values();
   rhs_.setZero();
@@ -59,14 +59,14 @@ void Assembler::assemble(const AssemblyParameters& params, const std::vector<dou
   for (int i = 0; i < n; ++i) {
     // Stokes drag 6πη0 a = a and rotational drag 8πη0 a³ = (4/3) a³ with η0 = 1/(6π) (DESIGN §1).
     pattern_.add_diagonal(i, radii[i], 4.0 / 3.0 * radii[i] * radii[i] * radii[i]);
-    if (external) rhs_.segment<3>(6 * i) += (*external)[i];
   }
-  static ContactHistory no_history;
+  if (external) rhs_ += *external;
+  ContactHistory scratch;  // for scenes without a history-carrying component
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
     const PairGeometry& g = geometry_[p];
     const Vector12 v_aff = affine_velocity(g.d, params.shear_rate);
     const PairKinematics before = pair_kinematics(g, gather(p, previous) + v_aff);
-    ContactHistory& hist = any_history_ ? histories_[p] : no_history;
+    ContactHistory& hist = any_history_ ? histories_[p] : scratch;
     Matrix12 block;
     bool block_used = false;
     Vector12 force = Vector12::Zero();
@@ -106,25 +106,26 @@ void Assembler::assemble(const AssemblyParameters& params, const std::vector<dou
   if (any_history_) start_histories_ = histories_;
 }
 
-Vector12 Assembler::end_of_step_force(std::size_t c, std::size_t p, const Eigen::VectorXd& velocity) const {
+Vector12 Assembler::end_of_step_force(std::size_t c, std::size_t p, const Eigen::VectorXd& velocity,
+                                      ForcePart part) const {
   const PairResponse& r = responses_[c][p];
   const PairGeometry& g = geometry_[p];
   Vector12 f = Vector12::Zero();
   if (!r.active()) return f;
+  const bool normal = part != ForcePart::tangential, tangential = part != ForcePart::normal;
   const Vector12 v = gather(p, velocity);
-  if (r.has_resistance)
+  if (r.has_resistance && part == ForcePart::all)
     f -= resistance_block(g.n, r.resistance) * (v + strain_velocity(g.n, g.ai, g.aj, params_.shear_rate));
-  f += generalised_force(g, r.normal_force, r.tangential_force);
-  if (params_.implicit && (r.normal_stiffness > 0 || r.tangential_stiffness > 0)) {
-    const Vector12 vt = v + affine_velocity(g.d, params_.shear_rate);
-    if (r.normal_stiffness > 0) {
-      const Vector12 b = normal_operator(g.n);
-      f -= params_.dt * r.normal_stiffness * b * b.dot(vt);
-    }
-    if (r.tangential_stiffness > 0) {
-      const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
-      f -= params_.dt * r.tangential_stiffness * S.transpose() * (S * vt);
-    }
+  f += generalised_force(g, normal ? r.normal_force : 0.0, tangential ? r.tangential_force : Vec3::Zero());
+  if (!params_.implicit) return f;
+  const Vector12 vt = v + affine_velocity(g.d, params_.shear_rate);
+  if (normal && r.normal_stiffness > 0) {
+    const Vector12 b = normal_operator(g.n);
+    f -= params_.dt * r.normal_stiffness * b * b.dot(vt);
+  }
+  if (tangential && r.tangential_stiffness > 0) {
+    const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
+    f -= params_.dt * r.tangential_stiffness * S.transpose() * (S * vt);
   }
   return f;
 }

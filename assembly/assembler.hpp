@@ -24,9 +24,9 @@ class Assembler {
   // After a neighbour-list rebuild; histories of pairs present before are carried over.
   void set_pairs(int n_particles, const std::vector<IndexPair>& pairs, bool pattern_changed);
   void update_geometry(const LeesEdwardsBox& box, const std::vector<Vec3>& x, const std::vector<double>& a);
-  // `previous` is last step's V' (6N, zero on the first step); `external` optional forces on particles.
+  // `previous` is last step's V' (6N, zero on the first step); `external` an optional 6N load.
   void assemble(const AssemblyParameters& p, const std::vector<double>& radii, const Eigen::VectorXd& previous,
-                const std::vector<Vec3>* external);
+                const Eigen::VectorXd* external);
 
   const SymmetricCsc& matrix() const { return pattern_.matrix(); }
   const Eigen::VectorXd& rhs() const { return rhs_; }
@@ -35,7 +35,6 @@ class Assembler {
   // stick/slip states the last solve found. advance returns the number of pairs that changed state.
   int advance_histories(const Eigen::VectorXd& velocity);
   void restart_step_keeping_states();
-  void commit_histories() {}
 
   std::size_t pair_count() const { return geometry_.size(); }
   const PairGeometry& geometry(std::size_t p) const { return geometry_[p]; }
@@ -46,7 +45,9 @@ class Assembler {
   Vector12 gather(std::size_t p, const Eigen::VectorXd& v) const;
   // The pair's generalised force from component c at the end of the step, consistent with the solve:
   // lubrication -R(V' + V_E); others F(x^n) - dt K (V' + V_aff) (implicit) or F(x^n) (explicit).
-  Vector12 end_of_step_force(std::size_t c, std::size_t p, const Eigen::VectorXd& velocity) const;
+  enum class ForcePart { all, normal, tangential };
+  Vector12 end_of_step_force(std::size_t c, std::size_t p, const Eigen::VectorXd& velocity,
+                             ForcePart part = ForcePart::all) const;
   const AssemblyParameters& parameters() const { return params_; }
 
  private:

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "engine/microstructure.hpp"
+
 namespace stribeck {
 
 namespace {
@@ -19,6 +21,12 @@ void ObservableRecorder::accumulate(const std::string& name, double value, doubl
   sums_[name] += value * weight;
 }
 
+void ObservableRecorder::accumulate(const std::string& name, const std::vector<double>& values, double weight) {
+  std::vector<double>& sum = histogram_sums_[name];
+  sum.resize(values.size(), 0.0);
+  for (std::size_t k = 0; k < values.size(); ++k) sum[k] += values[k] * weight;
+}
+
 void ObservableRecorder::add_step(const Simulation& sim, const StepReport& report) {
   const double w = report.dt;
   const double rate = sim.shear_rate();
@@ -30,6 +38,13 @@ void ObservableRecorder::add_step(const Simulation& sim, const StepReport& repor
     accumulate(std::string("eta_r/") + group_name(g), relative_viscosity(s.group_total(g), rate), w);
   for (std::size_t c = 0; c < s.names.size(); ++c)
     accumulate("eta_r/component/" + s.names[c], relative_viscosity(s.by_component[c], rate), w);
+  for (const auto& [name, sigma] : s.details) accumulate("eta_r/component/" + name, relative_viscosity(sigma, rate), w);
+  const Microstructure m =
+      measure_microstructure(sim.assembler(), asperity_height_, static_cast<int>(sim.positions().size()));
+  accumulate("microstructure/contact_number", m.contact_number, w);
+  accumulate("microstructure/sliding_fraction", m.sliding_fraction, w);
+  accumulate("microstructure/gap_pdf", m.gap_pdf, w);
+  if (m.contacts > 0) accumulate("microstructure/mu_pdf", m.mu_pdf, w);
   const Mat3 particle = total - s.solvent;
   accumulate("N1", total(0, 0) - total(1, 1), w);
   accumulate("N2", total(1, 1) - total(2, 2), w);
@@ -41,6 +56,7 @@ void ObservableRecorder::add_step(const Simulation& sim, const StepReport& repor
   interval_residual_ = std::max(interval_residual_, report.solve.relative_residual);
   max_residual_ = std::max(max_residual_, report.solve.relative_residual);
   fixed_point_passes_ += report.fixed_point_passes;
+  if (report.fixed_point_passes > 0) ++steps_with_passes_;
   if (report.solve.fell_back) ++fallbacks_;
 }
 
@@ -49,6 +65,14 @@ std::map<std::string, double> ObservableRecorder::close_interval(const Simulatio
   for (const auto& [name, sum] : sums_) out[name] = sum / weight_;
   out["dt"] = weight_ / steps_in_interval_;
   out["solver/max_relative_residual"] = interval_residual_;
+  last_histograms_.clear();
+  for (auto& [name, sum] : histogram_sums_) {
+    std::vector<double> mean = sum;
+    for (double& v : mean) v /= weight_;
+    last_histograms_[name] = mean;
+  }
+  histogram_sums_.clear();
+  histogram_history_.push_back(last_histograms_);
   strains_.push_back(sim.strain());
   for (const auto& [name, v] : out) series_[name].push_back(v);
   sums_.clear();
@@ -56,6 +80,23 @@ std::map<std::string, double> ObservableRecorder::close_interval(const Simulatio
   steps_in_interval_ = 0;
   interval_residual_ = 0;
   return out;
+}
+
+std::map<std::string, std::vector<double>> ObservableRecorder::steady_histograms(double from) const {
+  std::map<std::string, std::vector<double>> sum;
+  std::map<std::string, int> count;
+  for (std::size_t k = 0; k < strains_.size(); ++k) {
+    if (strains_[k] < from) continue;
+    for (const auto& [name, h] : histogram_history_[k]) {
+      auto& s = sum[name];
+      s.resize(h.size(), 0.0);
+      for (std::size_t b = 0; b < h.size(); ++b) s[b] += h[b];
+      ++count[name];
+    }
+  }
+  for (auto& [name, s] : sum)
+    for (double& v : s) v /= count[name];
+  return sum;
 }
 
 }  // namespace stribeck

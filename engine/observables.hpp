@@ -12,27 +12,39 @@ namespace stribeck {
 
 class ObservableRecorder {
  public:
+  // h_r scales the gap histogram (DESIGN §6: λ_c = h/h_r).
+  explicit ObservableRecorder(double asperity_height) : asperity_height_(asperity_height) {}
   void add_step(const Simulation& sim, const StepReport& report);
   bool empty() const { return weight_ == 0; }
   // Closes the current interval; returns the averaged values by name.
   std::map<std::string, double> close_interval(const Simulation& sim);
+  // Histograms averaged over the interval just closed (same weighting), by name.
+  const std::map<std::string, std::vector<double>>& interval_histograms() const { return last_histograms_; }
+  // Steady-state average histograms: mean over closed intervals with strain >= from.
+  std::map<std::string, std::vector<double>> steady_histograms(double from) const;
 
   // The history of closed intervals, for the steady-state averages of summary.json.
   const std::vector<double>& sample_strains() const { return strains_; }
   const std::map<std::string, std::vector<double>>& series() const { return series_; }
   long fixed_point_passes() const { return fixed_point_passes_; }
+  long steps_with_passes() const { return steps_with_passes_; }
   double max_residual() const { return max_residual_; }
   long fallbacks() const { return fallbacks_; }
 
  private:
   void accumulate(const std::string& name, double value, double weight);
+  void accumulate(const std::string& name, const std::vector<double>& values, double weight);
+  double asperity_height_;
   std::map<std::string, double> sums_;
+  std::map<std::string, std::vector<double>> histogram_sums_, last_histograms_;
+  std::vector<std::map<std::string, std::vector<double>>> histogram_history_;
   double weight_ = 0;
   long steps_in_interval_ = 0;
   double interval_residual_ = 0;
   std::vector<double> strains_;
   std::map<std::string, std::vector<double>> series_;
   long fixed_point_passes_ = 0;
+  long steps_with_passes_ = 0;
   long fallbacks_ = 0;
   double max_residual_ = 0;
 };

@@ -7,6 +7,7 @@
 
 #include "engine/block_average.hpp"
 #include "engine/initial_configuration.hpp"
+#include "engine/microstructure.hpp"
 #include "engine/observables.hpp"
 #include "engine/simulation.hpp"
 #include "io/h5md_writer.hpp"
@@ -64,6 +65,12 @@ nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const Obs
   j["neighbour_rebuilds"] = sim.neighbours().builds();
   j["symbolic_analyses"] = sim.analyses();
   j["fixed_point_passes"] = rec.fixed_point_passes();
+  j["steps_with_fixed_point_passes"] = rec.steps_with_passes();
+  nlohmann::json hist;
+  for (const auto& [name, values] : rec.steady_histograms(scene.flow.steady_from)) hist[name] = values;
+  hist["gap_bin_centres"] = kGapHistogram.centres();
+  hist["mu_bin_centres"] = kMuHistogram.centres();
+  j["steady_histograms"] = hist;
   j["simplicial_fallbacks"] = rec.fallbacks();
   j["max_relative_residual"] = rec.max_residual();
   const PhaseSeconds& s = sim.seconds();
@@ -77,8 +84,11 @@ nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const Obs
   return j;
 }
 
-void write_sample(H5mdWriter& out, const Simulation& sim, const std::map<std::string, double>& values) {
+void write_sample(H5mdWriter& out, const Simulation& sim, const ObservableRecorder& rec,
+                  const std::map<std::string, double>& values) {
   for (const auto& [name, v] : values) out.append_observable(name, sim.steps(), sim.time(), sim.strain(), v);
+  for (const auto& [name, v] : rec.interval_histograms())
+    out.append_observable(name, sim.steps(), sim.time(), sim.strain(), v);
   out.append_observable("lees_edwards_offset", sim.steps(), sim.time(), sim.strain(), sim.box().offset());
   out.flush();
 }
@@ -109,10 +119,16 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
   out.write_attribute("/parameters", "solver", sim.solver_description());
   out.flush();
 
-  ObservableRecorder rec;
+  ObservableRecorder rec(scene.contact ? scene.contact->asperity_height : 0.01);
+  out.append_observable("histogram_bins/gap_lambda_c", 0, 0, 0, kGapHistogram.centres());
+  out.append_observable("histogram_bins/mu", 0, 0, 0, kMuHistogram.centres());
   Progress progress(scene.output.directory, scene.flow.strain, show_progress);
   double next_sample = scene.output.sample_every;
   double next_snapshot = scene.output.snapshot_every;
+  auto sample = [&] {
+    const auto values = rec.close_interval(sim);
+    write_sample(out, sim, rec, values);
+  };
   try {
     while (sim.strain() < scene.flow.strain) {
       if (sim.steps() >= scene.time.max_steps)
@@ -121,7 +137,7 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
       const StepReport report = sim.step();
       rec.add_step(sim, report);
       if (sim.strain() >= next_sample) {
-        write_sample(out, sim, rec.close_interval(sim));
+        sample();
         next_sample += scene.output.sample_every;
       }
       if (sim.strain() >= next_snapshot) {
@@ -130,11 +146,12 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
       }
       progress.update(sim.strain());
     }
-    if (!rec.empty()) write_sample(out, sim, rec.close_interval(sim));
+    if (!rec.empty()) sample();
     outcome.completed = true;
   } catch (const std::exception& e) {
+    // Keep what the good steps measured; the failed step itself never reached the recorder.
     outcome.message = e.what();
-    if (!rec.empty()) write_sample(out, sim, rec.close_interval(sim));
+    if (!rec.empty()) sample();
   }
   progress.finish();
   out.flush();

@@ -31,6 +31,9 @@ Simulation::Simulation(const Scene& scene, const Configuration& configuration)
   for (const auto& c : components_) raw.push_back(c.get());
   assembler_ = std::make_unique<Assembler>(raw);
   solver_ = make_solver(scene.solver);
+  if (scene.contact && scene.contact->newton_iterations > 0)
+    throw std::runtime_error("contact.newton_iterations > 0: Newton re-linearisation is not implemented yet; "
+                             "use contact.fixed_point_passes");
 }
 
 Simulation::~Simulation() = default;
@@ -117,7 +120,7 @@ StepReport Simulation::step() {
   params.shear_rate = shear_rate_;
   params.dt = report.dt;
   params.implicit = scene_.time.scheme == Scheme::implicit;
-  const std::vector<Vec3>* external = external_.empty() ? nullptr : &external_;
+  const Eigen::VectorXd* external = external_.size() ? &external_ : nullptr;
   assembler_->assemble(params, a_, velocity_, external);
   seconds_.assembly += seconds_since(t0);
 

@@ -63,7 +63,13 @@ class Simulation {
   long analyses() const { return analyses_; }
 
   // For tests and drivers: extra force on each particle (e.g. a load), and a flow with γ̇ = 0.
-  void set_external_forces(std::vector<Vec3> f) { external_ = std::move(f); }
+  // Generalised load (F_i, T_i) per particle, 6N long.
+  void set_external_load(Eigen::VectorXd load) { external_ = std::move(load); }
+  void set_external_forces(const std::vector<Vec3>& f) {
+    Eigen::VectorXd load = Eigen::VectorXd::Zero(6 * static_cast<Eigen::Index>(f.size()));
+    for (std::size_t i = 0; i < f.size(); ++i) load.segment<3>(6 * i) = f[i];
+    set_external_load(std::move(load));
+  }
   void set_shear_rate(double rate) { shear_rate_ = rate; }
 
  private:
@@ -85,7 +91,7 @@ class Simulation {
   std::unique_ptr<NeighbourList> neighbours_;
   std::unique_ptr<Assembler> assembler_;
   std::unique_ptr<LinearSolver> solver_;
-  std::vector<Vec3> external_;
+  Eigen::VectorXd external_;
   StressBreakdown stress_;
   PhaseSeconds seconds_;
 };

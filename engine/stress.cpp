@@ -30,16 +30,35 @@ StressBreakdown compute_stress(const Assembler& assembler, const Eigen::VectorXd
     out.groups.push_back(c->group());
   }
   out.by_component.assign(components.size(), Mat3::Zero());
+  auto add = [](Mat3& sigma, const Vec3& r_ij, const Vec3& f_i) {
+    const Mat3 rf = r_ij * f_i.transpose();
+    sigma -= 0.5 * (rf + rf.transpose());
+  };
+  std::vector<std::size_t> contact_components;
+  for (std::size_t c = 0; c < components.size(); ++c)
+    if (components[c]->group() == StressGroup::contact) {
+      contact_components.push_back(c);
+      out.details.push_back({components[c]->name() + "_normal", Mat3::Zero()});
+      out.details.push_back({components[c]->name() + "_tangential", Mat3::Zero()});
+    }
   for (std::size_t p = 0; p < assembler.pair_count(); ++p) {
     const PairGeometry& g = assembler.geometry(p);
     for (std::size_t c = 0; c < components.size(); ++c) {
       if (!assembler.response(c, p).active()) continue;
       const Vec3 f_i = assembler.end_of_step_force(c, p, velocity).head<3>();
-      const Vec3 r_ij = components[c]->group() == StressGroup::hydrodynamic ? Vec3(-(g.ai + g.aj) * g.n) : Vec3(-g.d);
-      const Mat3 rf = r_ij * f_i.transpose();
-      out.by_component[c] -= 0.5 * (rf + rf.transpose());
+      const bool hydro = components[c]->group() == StressGroup::hydrodynamic;
+      const Vec3 r_ij = hydro ? Vec3(-(g.ai + g.aj) * g.n) : Vec3(-g.d);
+      add(out.by_component[c], r_ij, f_i);
+    }
+    for (std::size_t k = 0; k < contact_components.size(); ++k) {
+      const std::size_t c = contact_components[k];
+      if (!assembler.response(c, p).active()) continue;
+      using Part = Assembler::ForcePart;
+      add(out.details[2 * k].second, -g.d, assembler.end_of_step_force(c, p, velocity, Part::normal).head<3>());
+      add(out.details[2 * k + 1].second, -g.d, assembler.end_of_step_force(c, p, velocity, Part::tangential).head<3>());
     }
   }
+  for (auto& d : out.details) d.second /= volume;
   for (Mat3& m : out.by_component) m /= volume;
   const double eta0 = 1.0 / (6.0 * kPi);
   out.solvent(0, 1) = out.solvent(1, 0) = eta0 * shear_rate;

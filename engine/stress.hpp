@@ -14,6 +14,8 @@ struct StressBreakdown {
   std::vector<StressGroup> groups;
   std::vector<Mat3> by_component;       // σ^X, in F_r / a²
   Mat3 solvent = Mat3::Zero();          // 2 η0 E∞
+  // Finer splits that are already inside by_component (contact normal / tangential), not added to total.
+  std::vector<std::pair<std::string, Mat3>> details;
   Mat3 group_total(StressGroup g) const;
   Mat3 total() const;
 };

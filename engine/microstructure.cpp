@@ -1,0 +1,47 @@
+#include "engine/microstructure.hpp"
+
+#include <cmath>
+
+namespace stribeck {
+
+std::vector<double> HistogramSpec::centres() const {
+  std::vector<double> c(bins);
+  for (int k = 0; k < bins; ++k) c[k] = lo + (k + 0.5) * width();
+  return c;
+}
+
+namespace {
+void add_sample(std::vector<double>& counts, const HistogramSpec& spec, double x) {
+  const double u = (x - spec.lo) / spec.width();
+  if (u < 0 || !(u < spec.bins)) return;
+  counts[static_cast<int>(u)] += 1.0;
+}
+void to_density(std::vector<double>& counts, const HistogramSpec& spec) {
+  double total = 0;
+  for (double c : counts) total += c;
+  if (total == 0) return;
+  for (double& c : counts) c /= total * spec.width();
+}
+}  // namespace
+
+Microstructure measure_microstructure(const Assembler& assembler, double asperity_height, int particles) {
+  Microstructure m;
+  m.gap_pdf.assign(kGapHistogram.bins, 0.0);
+  m.mu_pdf.assign(kMuHistogram.bins, 0.0);
+  long sliding = 0;
+  for (std::size_t p = 0; p < assembler.pair_count(); ++p) {
+    add_sample(m.gap_pdf, kGapHistogram, assembler.geometry(p).h / asperity_height);
+    const ContactHistory* h = assembler.history(p);
+    if (!h || !h->in_contact) continue;
+    ++m.contacts;
+    if (h->sliding) ++sliding;
+    add_sample(m.mu_pdf, kMuHistogram, std::min(h->mu, kMuHistogram.hi * (1 - 1e-12)));
+  }
+  to_density(m.gap_pdf, kGapHistogram);
+  to_density(m.mu_pdf, kMuHistogram);
+  m.contact_number = particles > 0 ? 2.0 * m.contacts / particles : 0;
+  m.sliding_fraction = m.contacts > 0 ? double(sliding) / m.contacts : 0;
+  return m;
+}
+
+}  // namespace stribeck

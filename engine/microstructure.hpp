@@ -1,0 +1,33 @@
+// Near-contact microstructure (DESIGN §6): the gap PDF in λ_c = h/h_r, contact number, sliding
+// fraction and the distribution of μ over contacts.
+#pragma once
+
+#include <vector>
+
+#include "assembly/assembler.hpp"
+
+namespace stribeck {
+
+struct HistogramSpec {
+  double lo, hi;
+  int bins;
+  double width() const { return (hi - lo) / bins; }
+  std::vector<double> centres() const;
+};
+
+// λ_c bins: from -2 (base spheres overlapping by 2 h_r) to 8 (far outside every short-range force).
+inline const HistogramSpec kGapHistogram{-2.0, 8.0, 100};
+inline const HistogramSpec kMuHistogram{0.0, 1.0, 20};
+
+struct Microstructure {
+  std::vector<double> gap_pdf;   // probability density over λ_c, pairs with λ_c in range
+  std::vector<double> mu_pdf;    // probability density of μ over contacts (zeros without contacts)
+  double contact_number = 0;     // 2 × contacts / N
+  double sliding_fraction = 0;   // sliding contacts / contacts
+  long contacts = 0;
+};
+
+// h_r scales the gaps (asperity height; the scene's or 0.01 when contacts are off).
+Microstructure measure_microstructure(const Assembler& assembler, double asperity_height, int particles);
+
+}  // namespace stribeck
