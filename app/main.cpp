@@ -3,13 +3,18 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "engine/run.hpp"
 #include "io/progress.hpp"
 #include "io/scene_reader.hpp"
+#ifdef STRIBECK_HAVE_PETSC
+#include "solver/petsc_session.hpp"
+#endif
 
 namespace {
 
@@ -26,26 +31,73 @@ void pin_threads(int threads, char** argv) {
   // exec failed (no /proc): run on with whatever threading the libraries chose; it is recorded in the summary.
 }
 
+// Everything after a lone "--" belongs to PETSc (-ksp_monitor -pc_type gamg ...): CLI11 would read
+// "-ksp_monitor" as a cluster of short flags. Both lists start with argv[0] and end with a null, as
+// main's argv does, because PETSc keeps and rereads its list.
+struct SplitArguments {
+  std::vector<char*> ours, petsc;
+};
+SplitArguments split_arguments(int argc, char** argv) {
+  SplitArguments a;
+  a.ours.push_back(argv[0]);
+  a.petsc.push_back(argv[0]);
+  bool after = false;
+  for (int i = 1; i < argc; ++i) {
+    if (!after && std::strcmp(argv[i], "--") == 0) after = true;
+    else (after ? a.petsc : a.ours).push_back(argv[i]);
+  }
+  a.ours.push_back(nullptr);
+  a.petsc.push_back(nullptr);
+  return a;
+}
+
+// A TOML basic string, so that an override carries the text verbatim whatever it contains.
+std::string toml_string(const std::string& s) {
+  std::string out = "\"";
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    out += static_cast<unsigned char>(ch) < 0x20 ? ' ' : ch;  // control characters cannot be in a TOML string
+  }
+  return out + "\"";
+}
+
+#ifdef STRIBECK_HAVE_PETSC
+// Started by mpirun/mpiexec (Open MPI, MPICH, PMIx): then MPI must be initialised even for CHOLMOD, so
+// that the ranks know they are ranks.
+bool launched_by_mpi() {
+  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"})
+    if (std::getenv(var)) return true;
+  return false;
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Stribeck: dense suspensions in shear flow, implicit lubrication + contact dynamics"};
   app.require_subcommand(1);
+  app.footer("PETSc options can also follow a lone '--', and take precedence over the scene's:\n"
+             "  stribeck run scene.toml --set solver.backend=petsc -- -ksp_monitor -pc_type gamg\n"
+             "Under mpirun the PETSc backend distributes the matrix and vectors over the ranks.");
   std::string scene_path;
   std::vector<std::string> overrides;
+  std::string petsc_options;
   bool no_progress = false;
 
   auto* run = app.add_subcommand("run", "run a scene to its target strain");
   run->add_option("scene", scene_path, "scene file (TOML)")->required();
   run->add_option("--set", overrides, "override a scene key: section.key=value (repeatable)");
   run->add_flag("--no-progress", no_progress, "no progress line even on a terminal");
+  run->add_option("--petsc-options", petsc_options, "PETSc options appended to solver.petsc_options");
 
   auto* check = app.add_subcommand("check", "validate a scene and print it fully resolved");
   check->add_option("scene", scene_path, "scene file (TOML)")->required();
   check->add_option("--set", overrides, "override a scene key: section.key=value (repeatable)");
+  check->add_option("--petsc-options", petsc_options, "PETSc options appended to solver.petsc_options");
 
+  SplitArguments arguments = split_arguments(argc, argv);
   try {
-    app.parse(argc, argv);
+    app.parse(static_cast<int>(arguments.ours.size()) - 1, arguments.ours.data());
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
@@ -53,6 +105,14 @@ int main(int argc, char** argv) {
   stribeck::Scene scene;
   try {
     scene = stribeck::read_scene(scene_path, overrides);
+    // Appended through an override rather than patched in afterwards, so that it is validated and
+    // recorded in the resolved scene like every other setting.
+    if (!petsc_options.empty()) {
+      const std::string combined =
+          scene.solver.petsc_options.empty() ? petsc_options : scene.solver.petsc_options + " " + petsc_options;
+      overrides.push_back("solver.petsc_options=" + toml_string(combined));
+      scene = stribeck::read_scene(scene_path, overrides);
+    }
   } catch (const stribeck::SceneError& e) {
     std::cerr << "stribeck: " << e.what() << "\n";
     return 2;
@@ -62,17 +122,40 @@ int main(int argc, char** argv) {
     return 0;
   }
   pin_threads(scene.solver.threads, argv);
+
+  // After pin_threads: a process must not exec itself once MPI is initialised. Only when needed, since
+  // MPI start-up costs a serial CHOLMOD run about half a second.
+  int rank = 0, ranks = 1;
+#ifdef STRIBECK_HAVE_PETSC
+  std::unique_ptr<stribeck::PetscSession> petsc;
+  if (scene.solver.backend == stribeck::SolverBackend::petsc || arguments.petsc.size() > 2 || launched_by_mpi()) {
+    int petsc_argc = static_cast<int>(arguments.petsc.size()) - 1;
+    char** petsc_argv = arguments.petsc.data();
+    try {
+      petsc = std::make_unique<stribeck::PetscSession>(&petsc_argc, &petsc_argv);
+    } catch (const std::exception& e) {
+      std::cerr << "stribeck: " << e.what() << "\n";
+      return 1;
+    }
+    rank = stribeck::PetscSession::rank();
+    ranks = stribeck::PetscSession::size();
+  }
+#endif
+  // Every rank runs the same replicated simulation, so one voice suffices; errors keep their rank.
+  const std::string who = ranks > 1 ? "stribeck (rank " + std::to_string(rank) + "): " : "stribeck: ";
   try {
-    const auto outcome = stribeck::run_scene(scene, !no_progress && stribeck::Progress::stderr_is_terminal());
+    const auto outcome =
+        stribeck::run_scene(scene, rank == 0 && !no_progress && stribeck::Progress::stderr_is_terminal());
     if (!outcome.completed) {
-      std::cerr << "stribeck: run stopped: " << outcome.message << "\n"
-                << "stribeck: output so far kept in " << outcome.results_file << " and " << outcome.summary_file
-                << "\n";
+      if (rank == 0)
+        std::cerr << who << "run stopped: " << outcome.message << "\n"
+                  << who << "output so far kept in " << outcome.results_file << " and " << outcome.summary_file
+                  << "\n";
       return 3;
     }
-    std::cout << "results: " << outcome.results_file << "\nsummary: " << outcome.summary_file << "\n";
+    if (rank == 0) std::cout << "results: " << outcome.results_file << "\nsummary: " << outcome.summary_file << "\n";
   } catch (const std::exception& e) {
-    std::cerr << "stribeck: " << e.what() << "\n";
+    std::cerr << who << e.what() << "\n";
     return 2;
   }
   return 0;

@@ -86,6 +86,12 @@ struct SolverSection {
   bool supernodal = true;
   int threads = 1;                 // OpenMP and BLAS threads (DESIGN §7: 1 measured fastest)
   double residual_limit = 1e-8;    // a solve whose relative residual exceeds this stops the run
+  // PETSc backend (DESIGN §7); ignored by CHOLMOD. Type names are checked by PETSc when the solver is made.
+  std::string ksp = "cg";          // any KSPType
+  std::string pc = "icc";          // any PCType: pbjacobi, jacobi, icc, bjacobi (ICC blocks), gamg, hypre, cholesky, ...
+  double rtol = 1e-8;              // on |b - A x| / |b|; must not exceed residual_limit
+  int reuse_preconditioner = 0;    // keep a preconditioner for this many further solves; 0 = rebuild every solve
+  std::string petsc_options;       // PETSc options text, e.g. "-ksp_monitor -pc_factor_levels 1"
 };
 
 struct NeighbourSection {

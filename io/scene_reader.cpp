@@ -611,6 +611,27 @@ Schema<SolverSection> solver_schema() {
       flag("supernodal", &V::supernodal),
       integer("threads", &V::threads, 1),
       real("residual_limit", &V::residual_limit, above(0)),
+      text("ksp", &V::ksp, true),
+      text("pc", &V::pc, true),
+      real("rtol", &V::rtol, between(0, true, 1, true)),
+      integer("reuse_preconditioner", &V::reuse_preconditioner, 0),
+      text("petsc_options", &V::petsc_options, false),
+  };
+  s.finish = [](V& v, const Context& c) {
+    // Whether PETSc knows a type is for PETSc to say (when the solver is made); here only the spelling.
+    for (const auto& [key, name] : {std::pair<std::string, const std::string*>{"ksp", &v.ksp}, {"pc", &v.pc}})
+      if (!std::all_of(name->begin(), name->end(), [](unsigned char ch) { return std::isalnum(ch) || ch == '_'; }))
+        c.fail(key, quote(*name), "must be a PETSc type name (letters, digits, '_'), e.g. \"cg\" or \"icc\"");
+    // PETSc silently skips text before the first option, so a missing dash would go unnoticed.
+    const std::string options = trim(v.petsc_options);
+    if (!options.empty() && !(options.size() > 1 && options[0] == '-' &&
+                              (std::isalpha(static_cast<unsigned char>(options[1])) || options[1] == '-')))
+      c.fail("petsc_options", quote(v.petsc_options),
+             "must be PETSc options, each starting with '-', e.g. \"-ksp_monitor -pc_factor_levels 1\"");
+    // The run stops on any solve whose residual exceeds residual_limit, so a looser rtol could never pass.
+    if (v.backend == SolverBackend::petsc && v.rtol > v.residual_limit)
+      c.fail("rtol", toml_float(v.rtol),
+             "must be <= solver.residual_limit (" + shortest(v.residual_limit) + ") with solver.backend = \"petsc\"");
   };
   return s;
 }

@@ -1,5 +1,7 @@
 #include "physics/asperity_contact.hpp"
 
+#include "physics/predicted_stiffness.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -20,17 +22,10 @@ PairResponse AsperityContact::evaluate(const PairGeometry& g, const PairKinemati
                                        ContactHistory& history) const {
   PairResponse r;
   const double delta = p_.asperity_height - g.h;
-  // New-contact rule (DESIGN §5): k'_n vanishes at δ = 0, so a pair that approaches resists with the secant
-  // slope to the deformation it is predicted to reach within the step; convex laws make that slope the
-  // better of the two whenever the pair is approaching.
-  const double predicted = delta - dt * previous.normal;
+  // New-contact rule (DESIGN §5): k'_n vanishes at δ = 0, so use the secant to the predicted deformation.
   const ForceLaw now = normal_contact_force(delta, p_.normal);
-  if (predicted > delta && predicted > 0) {
-    const ForceLaw ahead = normal_contact_force(predicted, p_.normal);
-    r.normal_stiffness = std::max(now.stiffness, (ahead.force - now.force) / (predicted - delta));
-  } else {
-    r.normal_stiffness = now.stiffness;
-  }
+  auto force_at = [&](double h) { return normal_contact_force(p_.asperity_height - h, p_.normal).force; };
+  r.normal_stiffness = predicted_stiffness(force_at, g.h, g.h + dt * previous.normal, now.force, now.stiffness);
   r.normal_force = now.force;
   if (delta <= 0) {
     history = ContactHistory{};

@@ -3,6 +3,7 @@
 #pragma once
 #include "physics/exponential_repulsion.hpp"
 #include "physics/pair_interaction.hpp"
+#include "physics/predicted_stiffness.hpp"
 
 namespace stribeck {
 
@@ -12,11 +13,13 @@ class ExponentialRepulsion final : public PairInteraction {
   std::string name() const override { return name_; }
   StressGroup group() const override { return StressGroup::noncontact; }
   double range(double, double) const override { return p_.range; }
-  PairResponse evaluate(const PairGeometry& g, const PairKinematics&, double, ContactHistory&) const override {
+  PairResponse evaluate(const PairGeometry& g, const PairKinematics& previous, double dt,
+                        ContactHistory&) const override {
     const ForceLaw f = exponential_repulsion(g.h, g.ai, g.aj, p_);
     PairResponse r;
     r.normal_force = f.force;
-    r.normal_stiffness = f.stiffness;
+    auto force_at = [&](double h) { return exponential_repulsion(h, g.ai, g.aj, p_).force; };
+    r.normal_stiffness = predicted_stiffness(force_at, g.h, g.h + dt * previous.normal, f.force, f.stiffness);
     return r;
   }
 

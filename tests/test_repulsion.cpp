@@ -31,66 +31,24 @@ TEST_CASE("exponential repulsion: formula, plateau, cut-off and stiffness agains
   CHECK(exponential_repulsion(0.05, 1.0, 1.4, p).force == Approx(2 * 1.4 / 2.4 * std::exp(-0.75)).epsilon(1e-14));
 }
 
-namespace {
-
-struct PairRun {
-  bool diverged = false;
-  std::string message;
-  double gap = 0;
-};
-
-// Two unit spheres on the x axis pushed together by ±load, no shear, fixed dt.
-PairRun press_pair(Scheme scheme, double dt, double load, int steps) {
-  Scene scene = testing::lubrication_repulsion_scene();
-  scene.time.scheme = scheme;
-  scene.time.dt = dt;
-  Configuration c;
-  c.box = Vec3(40, 40, 40);
-  c.positions = {Vec3(10, 20, 20), Vec3(12.1, 20, 20)};
-  c.radii = {1.0, 1.0};
-  Simulation sim(scene, c);
-  sim.set_shear_rate(0.0);
-  sim.set_external_forces({Vec3(load, 0, 0), Vec3(-load, 0, 0)});
-  PairRun out;
-  try {
-    for (int k = 0; k < steps; ++k) sim.step();
-  } catch (const DivergenceError& e) {
-    out.diverged = true;
-    out.message = e.what();
-  }
-  out.gap = sim.box().separation(sim.positions()[0], sim.positions()[1]).d.norm() - 2.0;
-  return out;
-}
-
-// Explicit Euler on ζ V = F(x) is stable while dt < 2 / λ_max(R⁻¹K) (K = k b bᵀ, R = drag + lubrication).
-double explicit_limit(double h, double stiffness) {
-  const Vec3 n(1, 0, 0);
-  Matrix12 R = resistance_block(n, lubrication_scalars(1.0, 1.0, h, LubricationParameters{}));
-  for (int k = 0; k < 12; ++k) R(k, k) += (k % 6) < 3 ? 1.0 : 4.0 / 3.0;
-  const Vector12 b = normal_operator(n);
-  const Matrix12 K = stiffness * b * b.transpose();
-  Eigen::GeneralizedSelfAdjointEigenSolver<Matrix12> eig(K, R);
-  return 2.0 / eig.eigenvalues().maxCoeff();
-}
-
-}  // namespace
-
 TEST_CASE("two spheres under a load settle at the analytic gap at 100x the explicit limit", "[repulsion][implicit]") {
   const double load = 0.3;
   const double h_eq = 0.02 + 0.04 * std::log(1.0 / load);  // F0 exp(-(h-h0)/ℓ) = load
-  const double dt_limit = explicit_limit(h_eq, load / 0.04);
+  const double dt_limit = testing::explicit_limit(h_eq, load / 0.04);
   INFO("explicit stability limit dt = " << dt_limit);
 
   // Below the limit the explicit scheme finds the same equilibrium: the limit is where we think it is.
-  const PairRun slow = press_pair(Scheme::explicit_, 0.5 * dt_limit, load, 400);
+  using testing::press_pair;
+  const Scene scene = testing::lubrication_repulsion_scene();
+  const testing::PairRun slow = press_pair(scene, Scheme::explicit_, 0.5 * dt_limit, load, 400);
   REQUIRE_FALSE(slow.diverged);
   CHECK(slow.gap == Approx(h_eq).margin(1e-6));
 
-  const PairRun implicit = press_pair(Scheme::implicit, 100 * dt_limit, load, 60);
+  const testing::PairRun implicit = press_pair(scene, Scheme::implicit, 100 * dt_limit, load, 60);
   INFO(implicit.message);
   REQUIRE_FALSE(implicit.diverged);
   CHECK(implicit.gap == Approx(h_eq).margin(1e-9));
 
-  const PairRun explicit_run = press_pair(Scheme::explicit_, 100 * dt_limit, load, 60);
+  const testing::PairRun explicit_run = press_pair(scene, Scheme::explicit_, 100 * dt_limit, load, 60);
   CHECK(explicit_run.diverged);
 }

@@ -4,6 +4,11 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/Eigenvalues>
+#include <string>
+
+#include "assembly/pair_block.hpp"
+#include "engine/simulation.hpp"
 #include "geometry/vec.hpp"
 #include "io/scene.hpp"
 
@@ -21,6 +26,46 @@ inline Scene lubrication_repulsion_scene() {
   s.lubrication = LubricationSection{};
   s.repulsion = ExponentialRepulsionSection{};
   return s;
+}
+
+struct PairRun {
+  bool diverged = false;
+  std::string message;
+  double gap = 0;
+};
+
+// Two unit spheres on the x axis, surface gap `gap0`, pushed together by ±load, no shear, fixed dt.
+inline PairRun press_pair(Scene scene, Scheme scheme, double dt, double load, int steps, double gap0 = 0.1) {
+  scene.time.scheme = scheme;
+  scene.time.dt = dt;
+  Configuration c;
+  c.box = Vec3(40, 40, 40);
+  c.positions = {Vec3(10, 20, 20), Vec3(12 + gap0, 20, 20)};
+  c.radii = {1.0, 1.0};
+  Simulation sim(scene, c);
+  sim.set_shear_rate(0.0);
+  sim.set_external_forces({Vec3(load, 0, 0), Vec3(-load, 0, 0)});
+  PairRun out;
+  try {
+    for (int k = 0; k < steps; ++k) sim.step();
+  } catch (const DivergenceError& e) {
+    out.diverged = true;
+    out.message = e.what();
+  }
+  out.gap = sim.box().separation(sim.positions()[0], sim.positions()[1]).d.norm() - 2.0;
+  return out;
+}
+
+// Explicit Euler on R V = F(x) is stable while dt < 2 / λ_max(R⁻¹K), K = k b bᵀ, R = drag + lubrication
+// of two unit spheres at gap h.
+inline double explicit_limit(double h, double stiffness) {
+  const Vec3 n(1, 0, 0);
+  Matrix12 R = resistance_block(n, lubrication_scalars(1.0, 1.0, h, LubricationParameters{}));
+  for (int k = 0; k < 12; ++k) R(k, k) += (k % 6) < 3 ? 1.0 : 4.0 / 3.0;
+  const Vector12 b = normal_operator(n);
+  const Matrix12 K = stiffness * b * b.transpose();
+  Eigen::GeneralizedSelfAdjointEigenSolver<Matrix12> eig(K, R);
+  return 2.0 / eig.eigenvalues().maxCoeff();
 }
 
 }  // namespace stribeck::testing

@@ -1,0 +1,447 @@
+#include "solver/petsc_solver.hpp"
+
+#include <petscksp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <vector>
+
+#include "solver/petsc_session.hpp"
+
+namespace stribeck {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string petsc_message(PetscErrorCode code) {
+  const char* text = nullptr;
+  char* specific = nullptr;
+  PetscErrorMessage(code, &text, &specific);
+  std::string s = specific && *specific ? specific : (text ? text : "");
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  return s.empty() ? "error code " + std::to_string(code) : s;
+}
+
+void check(PetscErrorCode code, const std::string& what) {
+  if (code != 0) throw std::runtime_error("PETSc: " + what + ": " + petsc_message(code));
+}
+
+// While one of these lives, PETSc errors come back as codes instead of tracebacks on stderr (check()
+// turns them into exceptions), and `db` is the options database every PETSc object consults.
+class Scope {
+ public:
+  explicit Scope(PetscOptions db) : db_(db) {
+    PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
+    if (db_) PetscOptionsPush(db_);
+  }
+  ~Scope() {
+    if (db_) PetscOptionsPop();
+    PetscPopErrorHandler();
+  }
+  Scope(const Scope&) = delete;
+  Scope& operator=(const Scope&) = delete;
+
+ private:
+  PetscOptions db_;
+};
+
+std::string registered_names(PetscFunctionList list) {
+  const char** names = nullptr;
+  int count = 0;
+  if (PetscFunctionListGet(list, &names, &count) != 0 || !names) return "";
+  std::vector<std::string> sorted(names, names + count);
+  PetscFree(names);
+  std::sort(sorted.begin(), sorted.end());
+  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+  std::string out;
+  for (const auto& s : sorted) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+bool has_package(const char* name) {
+  PetscBool has = PETSC_FALSE;
+  return PetscHasExternalPackage(name, &has) == 0 && has;
+}
+
+// KSPs whose residual norm can be the unpreconditioned one, so that rtol bounds |b - A x| / |b|, the
+// quantity the engine checks against solver.residual_limit.
+bool supports_true_norm(const std::string& ksp) {
+  for (const char* t : {KSPCG, KSPGROPPCG, KSPPIPECG, KSPPIPECGRR, KSPFCG, KSPPIPEFCG, KSPCR, KSPPIPECR})
+    if (ksp == t) return true;
+  return false;
+}
+
+std::string format_rtol(double rtol) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", rtol);
+  return buf;
+}
+}  // namespace
+
+struct PetscSolver::Impl {
+  PetscSolverOptions options;
+  int rank = 0, size = 1;
+  PetscOptions db = nullptr;
+  KSP ksp = nullptr;
+  Mat matrix = nullptr;
+  Vec x = nullptr, b = nullptr, x_all = nullptr;
+  VecScatter gather = nullptr;
+  std::string pc_type;  // what we ask PCSetType for: options.pc, or its parallel stand-in
+  std::string description;
+
+  // Layout of the current pattern.
+  long pattern_version = -1;
+  int n = -1;
+  PetscInt bs = 1, row0 = 0, row1 = 0;
+  std::vector<PetscInt> row_ptr, cols;  // our rows, both triangles, sorted, global column numbers
+  std::vector<int> source;              // for each entry of cols: its index in SymmetricCsc::values
+  std::vector<PetscScalar> row_values;
+
+  long matrix_builds = 0, pc_builds = 0;
+  bool pc_current = false;  // a preconditioner exists for the current pattern
+  int solves_on_pc = 0;     // solves since it was built
+  double sigma_max = 0, sigma_min = 0;
+
+  bool has_option(const char* name) const {
+    PetscBool set = PETSC_FALSE;
+    return PetscOptionsHasName(db, nullptr, name, &set) == 0 && set;
+  }
+  std::string option(const char* name) const {
+    char buf[256] = {0};
+    PetscBool set = PETSC_FALSE;
+    if (PetscOptionsGetString(db, nullptr, name, buf, sizeof buf, &set) != 0 || !set) return "";
+    return buf;
+  }
+
+  void fill_options_database();
+  void configure_ksp();
+  void build_matrix(const SymmetricCsc& A);
+  void destroy_matrix();
+  void destroy_all();
+  void insert_values(const SymmetricCsc& A);
+};
+
+void PetscSolver::Impl::fill_options_database() {
+  check(PetscOptionsCreate(&db), "PetscOptionsCreate");
+  // bjacobi's own default sub-PC (ILU) is not symmetric in general; CG wants ICC blocks.
+  if (pc_type == PCBJACOBI) check(PetscOptionsSetValue(db, "-sub_pc_type", "icc"), "default -sub_pc_type");
+  check(PetscOptionsInsertString(db, options.petsc_options.c_str()),
+        "solver.petsc_options = \"" + options.petsc_options + "\"");
+  char* global = nullptr;
+  check(PetscOptionsGetAll(nullptr, &global), "reading the command-line options");
+  const PetscErrorCode code = PetscOptionsInsertString(db, global);
+  PetscFree(global);
+  check(code, "copying the command-line options");
+}
+
+void PetscSolver::Impl::configure_ksp() {
+  if (ksp) KSPDestroy(&ksp);
+  check(KSPCreate(PETSC_COMM_WORLD, &ksp), "KSPCreate");
+  if (KSPSetType(ksp, options.ksp.c_str()) != 0)
+    throw std::runtime_error("solver.ksp = \"" + options.ksp + "\": unknown PETSc KSP type; this PETSc has: " +
+                             registered_names(KSPList));
+  PC pc = nullptr;
+  check(KSPGetPC(ksp, &pc), "KSPGetPC");
+  if (pc_type == PCHYPRE && !has_package("hypre"))
+    throw std::runtime_error("solver.pc = \"hypre\": this PETSc was built without hypre");
+  if (PCSetType(pc, pc_type.c_str()) != 0)
+    throw std::runtime_error("solver.pc = \"" + options.pc + "\": unknown PETSc PC type; this PETSc has: " +
+                             registered_names(PCList));
+  if (pc_type == PCCHOLESKY) {
+    // CHOLMOD is the same factorization as the direct backend, so serially it isolates PETSc's overhead;
+    // across ranks only MUMPS factors a distributed matrix.
+    const char* package = nullptr;
+    if (size == 1 && has_package("suitesparse")) package = MATSOLVERCHOLMOD;
+    else if (has_package("mumps")) package = MATSOLVERMUMPS;
+    else if (size == 1) package = MATSOLVERPETSC;
+    else
+      throw std::runtime_error("solver.pc = \"cholesky\" on " + std::to_string(size) +
+                               " ranks needs PETSc with MUMPS, which this one lacks");
+    check(PCFactorSetMatSolverType(pc, package), "PCFactorSetMatSolverType");
+  }
+  check(KSPSetTolerances(ksp, options.rtol, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT), "KSPSetTolerances");
+  check(KSPSetInitialGuessNonzero(ksp, PETSC_TRUE), "KSPSetInitialGuessNonzero");
+  if (options.estimate_extremes) check(KSPSetComputeSingularValues(ksp, PETSC_TRUE), "KSPSetComputeSingularValues");
+  check(KSPSetFromOptions(ksp), "options");
+
+  KSPType ksp_final = nullptr;
+  PCType pc_final = nullptr;
+  check(KSPGetType(ksp, &ksp_final), "KSPGetType");
+  check(PCGetType(pc, &pc_final), "PCGetType");
+  // After the options, because -ksp_type may have changed the KSP to one without that norm.
+  if (!has_option("-ksp_norm_type"))
+    check(KSPSetNormType(ksp, supports_true_norm(ksp_final) ? KSP_NORM_UNPRECONDITIONED : KSP_NORM_DEFAULT),
+          "KSPSetNormType");
+
+  std::string pc_text = pc_final;
+  if (pc_text == PCBJACOBI || pc_text == PCASM) {
+    const std::string sub = option("-sub_pc_type");
+    pc_text += "/" + (sub.empty() ? std::string("ilu") : sub);
+  }
+  PetscBool factor = PETSC_FALSE;
+  PetscObjectTypeCompareAny(reinterpret_cast<PetscObject>(pc), &factor, PCCHOLESKY, PCLU, "");
+  if (factor) {
+    MatSolverType package = nullptr;
+    if (PCFactorGetMatSolverType(pc, &package) == 0 && package) pc_text += std::string("(") + package + ")";
+  }
+  description = std::string("petsc ") + ksp_final + "+" + pc_text + " rtol=" + format_rtol(options.rtol);
+  if (options.reuse_preconditioner > 0) description += " reuse=" + std::to_string(options.reuse_preconditioner);
+  if (size > 1) description += " ranks=" + std::to_string(size);
+  if (matrix) check(KSPSetOperators(ksp, matrix, matrix), "KSPSetOperators");
+}
+
+void PetscSolver::Impl::destroy_matrix() {
+  if (gather) VecScatterDestroy(&gather);
+  if (x_all) VecDestroy(&x_all);
+  if (x) VecDestroy(&x);
+  if (b) VecDestroy(&b);
+  if (matrix) MatDestroy(&matrix);
+}
+
+void PetscSolver::Impl::destroy_all() {
+  if (ksp) KSPDestroy(&ksp);
+  destroy_matrix();
+}
+
+void PetscSolver::Impl::build_matrix(const SymmetricCsc& A) {
+  destroy_matrix();
+  n = A.n;
+  // Whole 6×6 blocks per rank keep a particle's rows together, which pbjacobi and gamg rely on.
+  bs = n % 6 == 0 ? 6 : 1;
+  const PetscInt blocks = n / bs, share = blocks / size, extra = blocks % size;
+  row0 = bs * (rank * share + std::min<PetscInt>(rank, extra));
+  row1 = row0 + bs * (share + (rank < extra ? 1 : 0));
+  const PetscInt local = row1 - row0;
+  auto mine = [&](PetscInt r) { return r >= row0 && r < row1; };
+
+  // Both triangles of our rows from the lower triangle. Walking the columns in order appends to row i
+  // first its lower entries (columns c < i, in order) and then, at column i, its diagonal and upper
+  // entries (rowind sorted), so every row comes out sorted without a sort.
+  row_ptr.assign(local + 1, 0);
+  for (int c = 0; c < n; ++c)
+    for (int k = A.colptr[c]; k < A.colptr[c + 1]; ++k) {
+      const int r = A.rowind[k];
+      if (mine(r)) ++row_ptr[r - row0 + 1];
+      if (r != c && mine(c)) ++row_ptr[c - row0 + 1];
+    }
+  for (PetscInt i = 0; i < local; ++i) row_ptr[i + 1] += row_ptr[i];
+  cols.resize(row_ptr[local]);
+  source.resize(row_ptr[local]);
+  row_values.resize(row_ptr[local]);
+  std::vector<PetscInt> next(row_ptr.begin(), row_ptr.end() - 1);
+  for (int c = 0; c < n; ++c)
+    for (int k = A.colptr[c]; k < A.colptr[c + 1]; ++k) {
+      const int r = A.rowind[k];
+      if (mine(r)) {
+        cols[next[r - row0]] = c;
+        source[next[r - row0]++] = k;
+      }
+      if (r != c && mine(c)) {
+        cols[next[c - row0]] = r;
+        source[next[c - row0]++] = k;
+      }
+    }
+
+  // Exact preallocation for every matrix type -mat_type may choose: scalar rows for AIJ, block rows
+  // (all blocks, or upper blocks only) for BAIJ and SBAIJ; calls for other types are no-ops in PETSc.
+  std::vector<PetscInt> d_nnz(local, 0), o_nnz(local, 0);
+  for (PetscInt i = 0; i < local; ++i)
+    for (PetscInt k = row_ptr[i]; k < row_ptr[i + 1]; ++k) (mine(cols[k]) ? d_nnz : o_nnz)[i]++;
+  const PetscInt local_blocks = local / bs;
+  std::vector<PetscInt> d_blk(local_blocks, 0), o_blk(local_blocks, 0), d_upper(local_blocks, 0),
+      o_upper(local_blocks, 0);
+  std::vector<PetscInt> seen(blocks, -1);
+  for (PetscInt ib = 0; ib < local_blocks; ++ib) {
+    const PetscInt block_row = row0 / bs + ib;
+    for (PetscInt i = ib * bs; i < (ib + 1) * bs; ++i)
+      for (PetscInt k = row_ptr[i]; k < row_ptr[i + 1]; ++k) {
+        const PetscInt block_col = cols[k] / bs;
+        if (seen[block_col] == ib) continue;
+        seen[block_col] = ib;
+        const bool diag = mine(cols[k]);
+        (diag ? d_blk : o_blk)[ib]++;
+        if (block_col >= block_row) (diag ? d_upper : o_upper)[ib]++;
+      }
+  }
+
+  check(MatCreate(PETSC_COMM_WORLD, &matrix), "MatCreate");
+  check(MatSetSizes(matrix, local, local, n, n), "MatSetSizes");
+  check(MatSetBlockSize(matrix, bs), "MatSetBlockSize");
+  check(MatSetType(matrix, MATAIJ), "MatSetType");
+  check(MatSetFromOptions(matrix), "matrix options");
+  check(MatSeqAIJSetPreallocation(matrix, 0, d_nnz.data()), "preallocation");
+  check(MatMPIAIJSetPreallocation(matrix, 0, d_nnz.data(), 0, o_nnz.data()), "preallocation");
+  check(MatSeqBAIJSetPreallocation(matrix, bs, 0, d_blk.data()), "preallocation");
+  check(MatMPIBAIJSetPreallocation(matrix, bs, 0, d_blk.data(), 0, o_blk.data()), "preallocation");
+  check(MatSeqSBAIJSetPreallocation(matrix, bs, 0, d_upper.data()), "preallocation");
+  check(MatMPISBAIJSetPreallocation(matrix, bs, 0, d_upper.data(), 0, o_upper.data()), "preallocation");
+  PetscBool sbaij = PETSC_FALSE;
+  PetscObjectTypeCompareAny(reinterpret_cast<PetscObject>(matrix), &sbaij, MATSEQSBAIJ, MATMPISBAIJ, "");
+  if (sbaij) check(MatSetOption(matrix, MAT_IGNORE_LOWER_TRIANGULAR, PETSC_TRUE), "MatSetOption");
+  check(MatSetOption(matrix, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE), "MatSetOption");
+  check(MatSetOption(matrix, MAT_NO_OFF_PROC_ENTRIES, PETSC_TRUE), "MatSetOption");
+  check(MatSetOption(matrix, MAT_SPD, PETSC_TRUE), "MatSetOption");
+  check(MatSetOption(matrix, MAT_SPD_ETERNAL, PETSC_TRUE), "MatSetOption");
+  check(MatSetOption(matrix, MAT_SYMMETRIC, PETSC_TRUE), "MatSetOption");
+  check(MatSetOption(matrix, MAT_SYMMETRY_ETERNAL, PETSC_TRUE), "MatSetOption");
+  check(MatCreateVecs(matrix, &x, &b), "MatCreateVecs");
+  if (size > 1) check(VecScatterCreateToAll(x, &gather, &x_all), "VecScatterCreateToAll");
+
+  // A fresh KSP rather than KSPSetOperators on the old one: a PC must not reuse symbolic factors (ICC,
+  // Cholesky, GAMG aggregates) of the previous pattern, and PETSc cannot always tell a new pattern apart.
+  configure_ksp();
+  pattern_version = A.pattern_version;
+  pc_current = false;
+  ++matrix_builds;
+}
+
+void PetscSolver::Impl::insert_values(const SymmetricCsc& A) {
+  for (std::size_t k = 0; k < source.size(); ++k) row_values[k] = A.values[source[k]];
+  const PetscInt local = row1 - row0;
+  for (PetscInt i = 0; i < local; ++i) {
+    const PetscInt row = row0 + i;
+    check(MatSetValues(matrix, 1, &row, row_ptr[i + 1] - row_ptr[i], &cols[row_ptr[i]], &row_values[row_ptr[i]],
+                       INSERT_VALUES),
+          "MatSetValues");
+  }
+  check(MatAssemblyBegin(matrix, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
+  check(MatAssemblyEnd(matrix, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
+}
+
+PetscSolver::PetscSolver(const PetscSolverOptions& options) : impl_(std::make_unique<Impl>()) {
+  if (!PetscSession::running())
+    throw std::runtime_error("solver.backend = \"petsc\": PETSc is not initialised (start a stribeck::PetscSession)");
+  Impl& s = *impl_;
+  s.options = options;
+  s.rank = PetscSession::rank();
+  s.size = PetscSession::size();
+  if (!(options.rtol > 0 && options.rtol < 1))
+    throw std::runtime_error("solver.rtol = " + format_rtol(options.rtol) + ": must be > 0 and < 1");
+  if (options.reuse_preconditioner < 0) throw std::runtime_error("solver.reuse_preconditioner must be >= 0");
+  // ICC exists only for a sequential matrix; across ranks the nearest thing is ICC on each rank's block.
+  s.pc_type = options.pc == PCICC && s.size > 1 ? PCBJACOBI : options.pc;
+  Scope scope(nullptr);
+  try {
+    s.fill_options_database();
+    Scope with_options(s.db);
+    s.configure_ksp();  // validates the names and options now, before any run starts
+  } catch (...) {
+    s.destroy_all();
+    if (s.db) PetscOptionsDestroy(&s.db);
+    throw;
+  }
+}
+
+PetscSolver::~PetscSolver() {
+  if (!PetscSession::running()) return;  // PETSc already finalised: its objects went with it
+  {
+    Scope scope(impl_->db);
+    impl_->destroy_all();
+  }
+  if (impl_->db) {
+    Scope scope(nullptr);
+    PetscOptionsDestroy(&impl_->db);
+  }
+}
+
+std::string PetscSolver::describe() const { return impl_->description; }
+long PetscSolver::matrix_builds() const { return impl_->matrix_builds; }
+long PetscSolver::preconditioner_builds() const { return impl_->pc_builds; }
+std::pair<double, double> PetscSolver::extreme_singular_values() const {
+  return {impl_->sigma_max, impl_->sigma_min};
+}
+
+SolveStats PetscSolver::solve(const SymmetricCsc& A, const double* rhs, double* solution) {
+  Impl& s = *impl_;
+  Scope scope(s.db);
+  SolveStats stats;
+
+  auto t0 = Clock::now();
+  if (!s.matrix || A.pattern_version != s.pattern_version || A.n != s.n) {
+    s.build_matrix(A);
+    stats.analyzed = true;
+  }
+  stats.seconds_analysis = seconds_since(t0);
+
+  double bb = 0;
+  for (int k = 0; k < A.n; ++k) bb += rhs[k] * rhs[k];
+  if (bb == 0) {
+    // x = 0 exactly; a KSP would stop on the absolute tolerance somewhere near it.
+    std::fill(solution, solution + A.n, 0.0);
+    return stats;
+  }
+
+  t0 = Clock::now();
+  s.insert_values(A);
+  const PetscInt local = s.row1 - s.row0;
+  PetscScalar* p = nullptr;
+  check(VecGetArray(s.b, &p), "VecGetArray");
+  std::copy(rhs + s.row0, rhs + s.row0 + local, p);
+  check(VecRestoreArray(s.b, &p), "VecRestoreArray");
+  check(VecGetArray(s.x, &p), "VecGetArray");
+  std::copy(solution + s.row0, solution + s.row0 + local, p);
+  check(VecRestoreArray(s.x, &p), "VecRestoreArray");
+
+  const bool reuse = s.options.reuse_preconditioner > 0 && s.pc_current &&
+                     s.solves_on_pc < s.options.reuse_preconditioner;
+  check(KSPSetReusePreconditioner(s.ksp, reuse ? PETSC_TRUE : PETSC_FALSE), "KSPSetReusePreconditioner");
+  check(KSPSetUp(s.ksp), "preconditioner setup");
+  PC pc = nullptr;
+  check(KSPGetPC(s.ksp, &pc), "KSPGetPC");
+  // bjacobi factors its blocks here, not in KSPSetUp; done now so that it is timed as setup.
+  check(PCSetUpOnBlocks(pc), "preconditioner setup on blocks");
+  if (reuse) {
+    ++s.solves_on_pc;
+  } else {
+    s.solves_on_pc = 0;
+    s.pc_current = true;
+    ++s.pc_builds;
+  }
+  stats.seconds_factorization = seconds_since(t0);
+
+  t0 = Clock::now();
+  KSPType type = nullptr;
+  check(KSPGetType(s.ksp, &type), "KSPGetType");
+  const bool iterative = std::strcmp(type, KSPPREONLY) != 0;
+  // A recursively updated residual can drift from the true one; a warm restart from the current x
+  // (at most twice) brings the true residual back under rtol at the cost of a few iterations.
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    check(KSPSolve(s.ksp, s.b, s.x), "KSPSolve");
+    KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
+    PetscInt iterations = 0;
+    check(KSPGetConvergedReason(s.ksp, &reason), "KSPGetConvergedReason");
+    check(KSPGetIterationNumber(s.ksp, &iterations), "KSPGetIterationNumber");
+    stats.iterations += static_cast<int>(iterations);
+    if (reason < 0)
+      throw std::runtime_error("PETSc " + s.description + " did not converge: " + KSPConvergedReasons[reason] +
+                               " after " + std::to_string(stats.iterations) + " iterations");
+    if (s.size > 1) {
+      check(VecScatterBegin(s.gather, s.x, s.x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");
+      check(VecScatterEnd(s.gather, s.x, s.x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterEnd");
+    }
+    const PetscScalar* q = nullptr;
+    Vec whole = s.size > 1 ? s.x_all : s.x;
+    check(VecGetArrayRead(whole, &q), "VecGetArrayRead");
+    std::copy(q, q + A.n, solution);
+    check(VecRestoreArrayRead(whole, &q), "VecRestoreArrayRead");
+    // Every rank holds the same x and A, so every rank takes the same branch here.
+    stats.relative_residual = relative_residual(A, rhs, solution);
+    if (!iterative || stats.relative_residual <= s.options.rtol) break;
+    check(KSPSetReusePreconditioner(s.ksp, PETSC_TRUE), "KSPSetReusePreconditioner");
+  }
+  if (s.options.estimate_extremes) {
+    PetscReal emax = 0, emin = 0;
+    check(KSPComputeExtremeSingularValues(s.ksp, &emax, &emin), "KSPComputeExtremeSingularValues");
+    s.sigma_max = emax;
+    s.sigma_min = emin;
+  }
+  stats.seconds_solve = seconds_since(t0);
+  return stats;
+}
+
+}  // namespace stribeck

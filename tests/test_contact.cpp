@@ -1,0 +1,227 @@
+// DESIGN §4–5: asperity contacts in a running simulation: Hertz deformation, stick/slip with the Coulomb
+// cap, tangential history under rotation and across the Lees–Edwards boundary, implicit stability.
+#include <catch2/catch.hpp>
+
+#include "physics/asperity_contact.hpp"
+#include "test_support.hpp"
+
+using namespace stribeck;
+
+namespace {
+
+Scene contact_scene(FrictionLaw law, double mu = 0.5) {
+  Scene s;
+  s.lubrication = LubricationSection{};
+  s.contact = ContactSection{};
+  s.contact->friction = law;
+  s.contact->mu = mu;
+  return s;
+}
+
+std::size_t contact_index(const Simulation& sim) {
+  const auto& c = sim.assembler().components();
+  for (std::size_t k = 0; k < c.size(); ++k)
+    if (c[k]->name() == "contact") return k;
+  FAIL("no contact component");
+  return 0;
+}
+
+// Steps until the gap stops changing (or `max_steps`); returns the last gap.
+double settle(Simulation& sim, int max_steps) {
+  double previous = 1e9, gap = 0;
+  for (int k = 0; k < max_steps; ++k) {
+    sim.step();
+    gap = sim.box().separation(sim.positions()[0], sim.positions()[1]).d.norm() - 2.0;
+    if (std::abs(gap - previous) < 1e-15) break;
+    previous = gap;
+  }
+  return gap;
+}
+
+Configuration two_spheres(double gap) {
+  Configuration c;
+  c.box = Vec3(40, 40, 40);
+  c.positions = {Vec3(10, 20, 20), Vec3(12 + gap, 20, 20)};
+  c.radii = {1.0, 1.0};
+  return c;
+}
+
+double cap_of(double mu, double normal_load) { return mu * normal_load; }
+
+}  // namespace
+
+TEST_CASE("Hertz deformation under a growing load is (F/k_n)^{2/3} δ_c", "[contact]") {
+  Scene scene = contact_scene(FrictionLaw::none);
+  scene.time.dt = 1e-2;
+  Simulation sim(scene, two_spheres(0.02));
+  sim.set_shear_rate(0.0);
+  for (double load : {1.0, 10.0, 100.0, 1000.0}) {
+    sim.set_external_forces({Vec3(load, 0, 0), Vec3(-load, 0, 0)});
+    const double gap = settle(sim, 3000);
+    const double delta = 0.01 - gap;
+    INFO("load " << load);
+    CHECK(delta == Approx(5e-4 * std::pow(load / 1000.0, 2.0 / 3.0)).epsilon(1e-8));
+  }
+}
+
+TEST_CASE("a driven contact sticks below μF_n and slides above it with |F_t| capped at μF_n", "[contact][friction]") {
+  const double normal_load = 10.0, mu = 0.5;
+  for (double tangential_load : {3.0, 8.0}) {
+    Scene scene = contact_scene(FrictionLaw::constant, mu);
+    scene.time.dt = 1e-3;
+    Simulation sim(scene, two_spheres(0.005));
+    sim.set_shear_rate(0.0);
+    // Loads: squeeze along x, shear along ±y, and torques that cancel the contact's torque a n × F_t when
+    // the contact holds, so that sticking is a static equilibrium.
+    Eigen::VectorXd load = Eigen::VectorXd::Zero(12);
+    load.segment<3>(0) = Vec3(normal_load, tangential_load, 0);
+    load.segment<3>(3) = Vec3(0, 0, tangential_load);
+    load.segment<3>(6) = Vec3(-normal_load, -tangential_load, 0);
+    load.segment<3>(9) = Vec3(0, 0, tangential_load);
+    sim.set_external_load(load);
+    // 200 steps settle the contact (it sticks within ~10); the load does not follow the pair axis, so a
+    // much longer run would show the genuine rolling (buckling) instability of a column under axial load.
+    const double kt = 1000.0 / 5e-4;
+    const std::size_t c = contact_index(sim);
+    double worst_ratio = 0, ft = 0, fn = 0, slip = 0;
+    for (int k = 0; k < 200; ++k) {
+      sim.step();
+      const Assembler& a = sim.assembler();
+      const ContactHistory* h = a.history(0);
+      REQUIRE(h != nullptr);
+      REQUIRE(h->in_contact);
+      ft = kt * h->spring.norm();
+      fn = a.end_of_step_force(c, 0, sim.velocity(), Assembler::ForcePart::normal).segment<3>(6).dot(a.geometry(0).n);
+      worst_ratio = std::max(worst_ratio, ft / (mu * fn));
+      // Slip is the relative velocity of the contact points, w = S V (rotation included).
+      slip = pair_kinematics(a.geometry(0), a.gather(0, sim.velocity()) ).tangential.norm();
+    }
+    const ContactHistory* h = sim.assembler().history(0);
+    INFO("tangential load " << tangential_load << ", |F_t| " << ft << ", F_n " << fn << ", slip velocity " << slip);
+    CHECK(worst_ratio <= 1.0 + 1e-9);  // the Coulomb cap holds at every step
+    if (tangential_load < cap_of(mu, normal_load)) {
+      // Static balance in the contact frame: the spring carries the tangential part of the load on i.
+      const Vec3 n = sim.assembler().geometry(0).n;
+      const Vec3 applied(normal_load, tangential_load, 0);
+      CHECK_FALSE(h->sliding);
+      // Drag and lubrication of the slow residual motion (|V'| ~ 1e-6, the onset of the rolling mode) also
+      // carry load: each is below 10 |V'| here, so that bounds the imbalance.
+      const double residual_motion = sim.velocity().cwiseAbs().maxCoeff();
+      CHECK(std::abs(ft - (applied - applied.dot(n) * n).norm()) <= 1e-9 * ft + 10 * residual_motion);
+      CHECK(residual_motion < 1e-4);
+      CHECK(std::abs(fn - applied.dot(n)) <= 1e-9 * fn + 10 * residual_motion);
+      CHECK(slip < 1e-9);
+    } else {
+      CHECK(h->sliding);
+      CHECK(ft == Approx(mu * fn).epsilon(1e-9));
+      CHECK(slip > 1e-3);
+    }
+  }
+}
+
+TEST_CASE("rotating a pair rigidly keeps |ξ_t| and keeps ξ_t in the tangent plane", "[contact]") {
+  AsperityContactParameters p;
+  p.friction.law = FrictionLawKind::constant;
+  p.friction.mu = 1.0;
+  const AsperityContact contact(p);
+  std::mt19937_64 rng(21);
+  for (int trial = 0; trial < 50; ++trial) {
+    PairGeometry g;
+    g.n = testing::random_unit(rng);
+    g.h = 0.009;
+    g.r = 2.009;
+    g.d = g.r * g.n;
+    ContactHistory h;
+    const Vec3 any = testing::random_unit(rng);
+    h.spring = 1e-7 * (any - any.dot(g.n) * g.n).normalized();  // well inside the Coulomb limit
+    h.in_contact = true;
+    const double length = h.spring.norm();
+    // A rigid rotation turns n; the spring must follow it into the new tangent plane.
+    const Eigen::AngleAxisd rotation(0.3, testing::random_unit(rng));
+    g.n = rotation * g.n;
+    g.d = g.r * g.n;
+    contact.evaluate(g, PairKinematics{}, 1e-3, h);
+    CHECK(h.spring.norm() == Approx(length).epsilon(1e-12));
+    CHECK(std::abs(h.spring.dot(g.n)) < 1e-12 * length);
+  }
+}
+
+TEST_CASE("a contact across the Lees–Edwards boundary accumulates the same ξ_t as inside the box", "[contact][lees-edwards]") {
+  Scene scene = contact_scene(FrictionLaw::constant, 1.0);
+  scene.flow.shear_rate = 1.0;
+  scene.time.dt = 2e-4;
+  const double L = 30;
+  const Vec3 d = Vec3(1.2, -1.5, 0.7).normalized() * 2.006;  // in asperity contact (h = 0.006 < h_r)
+  Configuration c;
+  c.box = Vec3(L, L, L);
+  const Vec3 inside(8, 15, 8), across(20, 0.4, 20);  // across: j lands below y = 0, i.e. wraps to the top
+  c.positions = {inside, inside + d, across, across + d};
+  c.radii = {1, 1, 1, 1};
+  Simulation sim(scene, c);
+  for (int k = 0; k < 40; ++k) sim.step();
+  const auto& pairs = sim.neighbours().pairs();
+  REQUIRE(pairs.size() == 2);
+  REQUIRE(sim.assembler().geometry(1).shift != 0);  // the second pair really is split by the boundary
+  const ContactHistory* a = sim.assembler().history(0);
+  const ContactHistory* b = sim.assembler().history(1);
+  REQUIRE(a->in_contact);
+  REQUIRE(b->in_contact);
+  REQUIRE(a->spring.norm() > 0);
+  CHECK((a->spring - b->spring).norm() <= 1e-8 * a->spring.norm());
+}
+
+TEST_CASE("pressed into the non-DLVO barrier or into Hertz contact at 100x the explicit limit", "[contact][implicit]") {
+  SECTION("non-DLVO barrier") {
+    Scene scene;
+    scene.lubrication = LubricationSection{};
+    scene.nondlvo = ExponentialRepulsionSection{10.0, 1e-3, 0.01, 0.02, false};
+    const double load = 5.0;
+    const double h_eq = 0.01 + 1e-3 * std::log(10.0 / load);
+    const double dt = 100 * testing::explicit_limit(h_eq, load / 1e-3);
+    // Start inside the barrier (F = 2.2 < load): outside it the step sees no force and no stiffness yet,
+    // and a single step of this size would carry the pair through the 10⁻³-thin barrier.
+    const auto implicit = testing::press_pair(scene, Scheme::implicit, dt, load, 200, 0.0115);
+    INFO(implicit.message);
+    REQUIRE_FALSE(implicit.diverged);
+    CHECK(implicit.gap == Approx(h_eq).margin(1e-10));
+    CHECK(testing::press_pair(scene, Scheme::explicit_, dt, load, 200, 0.0115).diverged);
+  }
+  SECTION("Hertz contact") {
+    Scene scene = contact_scene(FrictionLaw::none);
+    const double load = 50.0;
+    const double delta = 5e-4 * std::pow(load / 1000.0, 2.0 / 3.0);
+    const double k = 1.5 * 1000.0 / 5e-4 * std::sqrt(delta / 5e-4);
+    const double dt = 100 * testing::explicit_limit(0.01 - delta, k);
+    const auto implicit = testing::press_pair(scene, Scheme::implicit, dt, load, 300, 0.03);
+    INFO(implicit.message);
+    REQUIRE_FALSE(implicit.diverged);
+    CHECK(implicit.gap == Approx(0.01 - delta).margin(1e-10));
+    CHECK(testing::press_pair(scene, Scheme::explicit_, dt, load, 300, 0.03).diverged);
+  }
+}
+
+TEST_CASE("lubrication dissipates: (V'+V_E)·R(V'+V_E) >= 0 every step of a φ = 0.57 run", "[contact][dissipation]") {
+  Scene scene = contact_scene(FrictionLaw::log_decay);
+  scene.repulsion = ExponentialRepulsionSection{};
+  scene.flow.shear_rate = 1.0;
+  ConfigurationRequest r;
+  r.count = 200;
+  r.volume_fraction = 0.57;
+  r.seed = 8;
+  Simulation sim(scene, generate_configuration(r));
+  for (int k = 0; k < 40; ++k) {
+    sim.step();
+    const Assembler& a = sim.assembler();
+    double power = 0, scale = 0;
+    for (std::size_t p = 0; p < a.pair_count(); ++p) {
+      if (!a.response(0, p).has_resistance) continue;
+      const Vector12 f = a.end_of_step_force(0, p, sim.velocity());
+      const PairGeometry& g = a.geometry(p);
+      const Vector12 v = a.gather(p, sim.velocity()) + strain_velocity(g.n, g.ai, g.aj, sim.shear_rate());
+      power -= f.dot(v);
+      scale += f.norm() * v.norm();
+    }
+    CHECK(power >= -1e-12 * scale);
+    CHECK(power > 0);
+  }
+}
