@@ -91,9 +91,14 @@ TEST_CASE("sparse assembly equals a dense reference assembly", "[assembly]") {
       ++coupled;
       const Matrix12 R = resistance_block(nvec, ls);
       const Vector12 b = normal_operator(nvec);
-      const Matrix12 M = R + dt * f.stiffness * b * b.transpose();
+      // New-contact rule: secant to the gap predicted from the affine approach (V' = 0 before the first step).
+      const double h_pred = h + dt * rate * m.d.y() * nvec.x();
+      const double k = h_pred < h ? std::max(f.stiffness, (exponential_repulsion(h_pred, ai, aj, rp).force - f.force) /
+                                                               (h - h_pred))
+                                  : f.stiffness;
+      const Matrix12 M = R + dt * k * b * b.transpose();
       const Vector12 F = -R * strain_velocity(nvec, ai, aj, rate) + generalised_force(g, f.force, Vec3::Zero()) -
-                         dt * f.stiffness * b * b.dot(affine_velocity(m.d, rate));
+                         dt * k * b * b.dot(affine_velocity(m.d, rate));
       const int idx[2] = {i, j};
       for (int A = 0; A < 2; ++A) {
         rhs.segment<6>(6 * idx[A]) += F.segment<6>(6 * A);

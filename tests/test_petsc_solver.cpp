@@ -1,0 +1,227 @@
+// DESIGN §7, issue 4: the PETSc backend agrees with CHOLMOD on assembled resistance systems, recovers a
+// manufactured solution, and rejects bad names before a run starts.
+#include <catch2/catch.hpp>
+
+#ifdef STRIBECK_HAVE_PETSC
+
+#include <petscsys.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "assembly/assembler.hpp"
+#include "engine/interactions.hpp"
+#include "geometry/configuration_generator.hpp"
+#include "solver/cholmod_solver.hpp"
+#include "solver/petsc_session.hpp"
+#include "solver/petsc_solver.hpp"
+#include "test_support.hpp"
+
+using namespace stribeck;
+using Catch::Matchers::Contains;
+
+namespace {
+
+// PETSc (MPI) can start only once per process and only the PETSc tests need it: started by the first of
+// them, finalised when the run ends, so that a test binary running other tests never touches MPI.
+std::unique_ptr<PetscSession>& petsc_session() {
+  static std::unique_ptr<PetscSession> session;
+  return session;
+}
+void ensure_petsc() {
+  // No PETSc signal handlers: Catch2 reports crashes itself.
+  if (!petsc_session()) petsc_session() = std::make_unique<PetscSession>(nullptr, nullptr, false);
+}
+struct PetscFinalizer : Catch::TestEventListenerBase {
+  using TestEventListenerBase::TestEventListenerBase;
+  void testRunEnded(const Catch::TestRunStats&) override { petsc_session().reset(); }
+};
+
+// As in test_assembly.cpp: a generated configuration, its neighbour list and the assembled system.
+struct System {
+  Configuration config;
+  LeesEdwardsBox box;
+  std::vector<InteractionPtr> components;
+  std::unique_ptr<Assembler> assembler;
+  NeighbourList list;
+  System(double phi, int n, double offset, double dt)
+      : config(generate_configuration([&] {
+          ConfigurationRequest r;
+          r.count = n;
+          r.volume_fraction = phi;
+          r.seed = 17;
+          return r;
+        }())),
+        box(config.box),
+        components(make_interactions(testing::lubrication_repulsion_scene())),
+        list([this](double ai, double aj) { return interaction_range(components, ai, aj); }, 0.3) {
+    box.set_offset(offset);
+    std::vector<const PairInteraction*> raw;
+    for (auto& c : components) raw.push_back(c.get());
+    assembler = std::make_unique<Assembler>(raw);
+    list.build(box, config.positions, config.radii);
+    assembler->set_pairs(n, list.pairs(), true);
+    assembler->update_geometry(box, config.positions, config.radii);
+    AssemblyParameters p;
+    p.shear_rate = 0.1;
+    p.dt = dt;
+    Eigen::VectorXd previous = Eigen::VectorXd::Zero(6 * n);
+    assembler->assemble(p, config.radii, previous, nullptr);
+  }
+};
+
+PetscSolverOptions petsc(const std::string& pc, double rtol, const std::string& extra = "") {
+  PetscSolverOptions o;
+  o.ksp = "cg";
+  o.pc = pc;
+  o.rtol = rtol;
+  o.petsc_options = extra;
+  return o;
+}
+
+// κ(A) from the Lanczos tridiagonal that unpreconditioned CG builds as it runs (PETSc's
+// KSPComputeExtremeSingularValues): run to 1e-12 its extreme Ritz values have converged to λmax and
+// λmin. Ritz values lie inside the spectrum, so this slightly underestimates κ, never overestimates it.
+double condition_estimate(const SymmetricCsc& A, const Eigen::VectorXd& b) {
+  PetscSolverOptions o = petsc("none", 1e-12, "-ksp_max_it 100000");
+  o.estimate_extremes = true;
+  PetscSolver solver(o);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(A.n);
+  solver.solve(A, b.data(), x.data());
+  const auto [largest, smallest] = solver.extreme_singular_values();
+  REQUIRE(smallest > 0);
+  return largest / smallest;
+}
+
+Eigen::VectorXd cholmod_solution(const SymmetricCsc& A, const Eigen::VectorXd& b) {
+  CholmodSolver solver(CholmodOptions{});
+  Eigen::VectorXd x(A.n);
+  solver.solve(A, b.data(), x.data());
+  return x;
+}
+
+bool have(const char* package) {
+  PetscBool has = PETSC_FALSE;
+  return PetscHasExternalPackage(package, &has) == 0 && has;
+}
+
+std::vector<std::string> preconditioners() {
+  std::vector<std::string> pcs = {"pbjacobi", "jacobi", "icc", "bjacobi", "gamg", "cholesky"};
+  if (have("hypre")) pcs.push_back("hypre");
+  return pcs;
+}
+
+}  // namespace
+
+CATCH_REGISTER_LISTENER(PetscFinalizer)
+
+TEST_CASE("every PETSc preconditioner agrees with CHOLMOD within rtol times the condition number", "[petsc]") {
+  ensure_petsc();
+  const double rtol = 1e-10;
+  for (double phi : {0.45, 0.62}) {
+    System s(phi, 400, 2.0, 1e-2);
+    const SymmetricCsc& A = s.assembler->matrix();
+    const Eigen::VectorXd b = s.assembler->rhs();
+    const Eigen::VectorXd reference = cholmod_solution(A, b);
+    const double kappa = condition_estimate(A, b);
+    INFO("phi = " << phi << ", condition estimate " << kappa);
+    CHECK(kappa > 10);  // a real resistance problem, not the drag-only identity-like matrix
+    for (const auto& pc : preconditioners()) {
+      PetscSolver solver(petsc(pc, rtol));
+      INFO(solver.describe());
+      Eigen::VectorXd x = Eigen::VectorXd::Zero(A.n);
+      const SolveStats st = solver.solve(A, b.data(), x.data());
+      CHECK(st.analyzed);
+      CHECK(st.relative_residual <= rtol);
+      CHECK((x - reference).norm() <= rtol * kappa * reference.norm());
+    }
+  }
+}
+
+TEST_CASE("PETSc recovers a manufactured solution, and a warm start from it needs no iterations", "[petsc]") {
+  ensure_petsc();
+  System s(0.62, 400, 2.0, 1e-2);
+  const SymmetricCsc& A = s.assembler->matrix();
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  Eigen::VectorXd truth(A.n);
+  for (int k = 0; k < A.n; ++k) truth[k] = g(rng);
+  Eigen::VectorXd b(A.n);
+  A.multiply(truth.data(), b.data());
+  const double rtol = 1e-10;
+  const double kappa = condition_estimate(A, b);
+  for (const std::string pc : {"icc", "gamg", "cholesky"}) {
+    PetscSolver solver(petsc(pc, rtol));
+    INFO(solver.describe() << ", condition estimate " << kappa);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(A.n);
+    const SolveStats cold = solver.solve(A, b.data(), x.data());
+    CHECK(cold.iterations > 0);
+    CHECK((x - truth).norm() <= rtol * kappa * truth.norm());
+    x = truth;
+    const SolveStats warm = solver.solve(A, b.data(), x.data());
+    CHECK(warm.iterations == 0);
+    CHECK(warm.relative_residual <= rtol);
+  }
+}
+
+TEST_CASE("PETSc rebuilds its matrix only on a pattern change and its preconditioner as asked", "[petsc]") {
+  ensure_petsc();
+  System s(0.45, 100, 1.0, 1e-2);
+  SymmetricCsc A = s.assembler->matrix();
+  const Eigen::VectorXd b = s.assembler->rhs();
+  PetscSolverOptions o = petsc("icc", 1e-9);
+  o.reuse_preconditioner = 2;
+  PetscSolver solver(o);
+  CHECK(solver.describe() == "petsc cg+icc rtol=1e-09 reuse=2");
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(A.n);
+  CHECK(solver.solve(A, b.data(), x.data()).analyzed);
+  for (int k = 0; k < 3; ++k) {
+    for (double& v : A.values) v *= 1.01;  // new values, same pattern: still within the tolerance
+    x.setZero();
+    const SolveStats st = solver.solve(A, b.data(), x.data());
+    CHECK_FALSE(st.analyzed);
+    CHECK(st.relative_residual <= 1e-9);
+  }
+  CHECK(solver.matrix_builds() == 1);
+  CHECK(solver.preconditioner_builds() == 2);  // built on solve 1, kept for solves 2 and 3, rebuilt on 4
+  ++A.pattern_version;
+  CHECK(solver.solve(A, b.data(), x.data()).analyzed);
+  CHECK(solver.matrix_builds() == 2);
+  CHECK(solver.preconditioner_builds() == 3);
+}
+
+TEST_CASE("PETSc describes itself by the types in use, defaults first", "[petsc]") {
+  ensure_petsc();
+  CHECK(PetscSolver(PetscSolverOptions{}).describe() == "petsc cg+icc rtol=1e-08");
+  CHECK(PetscSolver(petsc("bjacobi", 1e-6)).describe() == "petsc cg+bjacobi/icc rtol=1e-06");
+  CHECK_THAT(PetscSolver(petsc("cholesky", 1e-6)).describe(), Contains("cg+cholesky("));
+  // Options win over the names: the user's command line is the last word.
+  CHECK(PetscSolver(petsc("icc", 1e-6, "-ksp_type minres -pc_type jacobi")).describe() ==
+        "petsc minres+jacobi rtol=1e-06");
+}
+
+TEST_CASE("PETSc options stay with the solver they were given to", "[petsc]") {
+  ensure_petsc();
+  System s(0.62, 100, 2.0, 1e-2);
+  const SymmetricCsc& A = s.assembler->matrix();
+  const Eigen::VectorXd b = s.assembler->rhs();
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(A.n);
+  PetscSolver starved(petsc("none", 1e-10, "-ksp_max_it 3"));
+  CHECK_THROWS_WITH(starved.solve(A, b.data(), x.data()), Contains("DIVERGED_ITS") && Contains("did not converge"));
+  PetscSolver normal(petsc("none", 1e-10));
+  x.setZero();
+  CHECK(normal.solve(A, b.data(), x.data()).iterations > 3);
+}
+
+TEST_CASE("unknown PETSc names and bad options fail when the solver is made, naming the culprit", "[petsc]") {
+  ensure_petsc();
+  CHECK_THROWS_WITH(PetscSolver(petsc("nosuchpc", 1e-8)),
+                    Contains("solver.pc = \"nosuchpc\"") && Contains("unknown PETSc PC type") && Contains("gamg"));
+  PetscSolverOptions o;
+  o.ksp = "nosuchksp";
+  CHECK_THROWS_WITH(PetscSolver(o), Contains("solver.ksp = \"nosuchksp\"") && Contains("unknown PETSc KSP type"));
+  CHECK_THROWS_WITH(PetscSolver(petsc("icc", 1e-8, "-pc_type badpc")), Contains("badpc"));
+}
+
+#endif  // STRIBECK_HAVE_PETSC
