@@ -70,6 +70,14 @@ catch_discover_tests(stribeck_tests TEST_SPEC "~[stability]" PROPERTIES LABELS u
 # Long runs: outside the default suite (ctest -L stability).
 catch_discover_tests(stribeck_tests TEST_SPEC "[stability]" TEST_PREFIX "stability:" PROPERTIES LABELS stability)
 
+# Two MPI ranks give the serial η_r (ctest -L mpi); in the default suite.
+if(STRIBECK_PETSC)
+  add_test(NAME mpi_matches_serial
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi_matches_serial.sh ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:stribeck>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests/data/mpi_scene.toml ${CMAKE_CURRENT_BINARY_DIR}/mpi_matches_serial)
+  set_tests_properties(mpi_matches_serial PROPERTIES LABELS mpi TIMEOUT 60)
+endif()
+
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
 if(BENCH_SOURCES)
   add_executable(stribeck_bench ${BENCH_SOURCES})

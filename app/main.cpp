@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "app/friction_table.hpp"
 #include "engine/run.hpp"
 #include "io/progress.hpp"
 #include "io/scene_reader.hpp"
@@ -95,6 +96,10 @@ int main(int argc, char** argv) {
   check->add_option("--set", overrides, "override a scene key: section.key=value (repeatable)");
   check->add_option("--petsc-options", petsc_options, "PETSc options appended to solver.petsc_options");
 
+  auto* friction = app.add_subcommand("friction-laws", "print μ(λ_c) of the three friction laws as CSV");
+  int friction_points = 200;
+  friction->add_option("--points", friction_points, "number of λ_c values")->check(CLI::Range(2, 100000));
+
   SplitArguments arguments = split_arguments(argc, argv);
   try {
     app.parse(static_cast<int>(arguments.ours.size()) - 1, arguments.ours.data());
@@ -102,6 +107,10 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
 
+  if (friction->parsed()) {
+    stribeck::print_friction_table(std::cout, friction_points);
+    return 0;
+  }
   stribeck::Scene scene;
   try {
     scene = stribeck::read_scene(scene_path, overrides);

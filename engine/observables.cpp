@@ -57,6 +57,7 @@ void ObservableRecorder::add_step(const Simulation& sim, const StepReport& repor
   max_residual_ = std::max(max_residual_, report.solve.relative_residual);
   fixed_point_passes_ += report.fixed_point_passes;
   if (report.fixed_point_passes > 0) ++steps_with_passes_;
+  step_retries_ += report.retries;
   if (report.solve.fell_back) ++fallbacks_;
 }
 

@@ -28,6 +28,7 @@ class ObservableRecorder {
   const std::map<std::string, std::vector<double>>& series() const { return series_; }
   long fixed_point_passes() const { return fixed_point_passes_; }
   long steps_with_passes() const { return steps_with_passes_; }
+  long step_retries() const { return step_retries_; }
   double max_residual() const { return max_residual_; }
   long fallbacks() const { return fallbacks_; }
 
@@ -45,6 +46,7 @@ class ObservableRecorder {
   std::map<std::string, std::vector<double>> series_;
   long fixed_point_passes_ = 0;
   long steps_with_passes_ = 0;
+  long step_retries_ = 0;
   long fallbacks_ = 0;
   double max_residual_ = 0;
 };

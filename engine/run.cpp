@@ -66,6 +66,7 @@ nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const Obs
   j["symbolic_analyses"] = sim.analyses();
   j["fixed_point_passes"] = rec.fixed_point_passes();
   j["steps_with_fixed_point_passes"] = rec.steps_with_passes();
+  j["step_retries"] = rec.step_retries();
   nlohmann::json hist;
   for (const auto& [name, values] : rec.steady_histograms(scene.flow.steady_from)) hist[name] = values;
   hist["gap_bin_centres"] = kGapHistogram.centres();

@@ -38,13 +38,17 @@ Simulation::Simulation(const Scene& scene, const Configuration& configuration)
 
 Simulation::~Simulation() = default;
 
-double Simulation::choose_dt() const {
-  if (scene_.time.dt > 0) return scene_.time.dt;
-  // Largest non-affine translation of the last step; the shear rate is a floor so that the affine motion
-  // of neighbours one radius apart also moves at most max_displacement per step.
+// Largest non-affine translation speed; the shear rate is a floor so that the affine motion of neighbours
+// one radius apart also moves at most max_displacement per step.
+double Simulation::fastest_velocity() const {
   double vmax = shear_rate_;
   for (std::size_t i = 0; i < x_.size(); ++i) vmax = std::max(vmax, velocity_.segment<3>(6 * i).norm());
-  return scene_.time.max_displacement / vmax;
+  return vmax;
+}
+
+double Simulation::choose_dt() const {
+  if (scene_.time.dt > 0) return scene_.time.dt;
+  return scene_.time.max_displacement / fastest_velocity();
 }
 
 void Simulation::rebuild_if_needed(StepReport& report) {
@@ -125,6 +129,18 @@ StepReport Simulation::step() {
   seconds_.assembly += seconds_since(t0);
 
   solve_into(report);
+  // The step size came from the last step's velocities; when this step's are much larger (the first step,
+  // a new force chain) redo it at the size they call for, a few times at most.
+  while (scene_.time.dt == 0 && report.retries < kMaxRetries) {
+    const double wanted = scene_.time.max_displacement / fastest_velocity();
+    if (report.dt <= kRetryFactor * wanted) break;
+    report.dt = params.dt = wanted;
+    ++report.retries;
+    t0 = Clock::now();
+    assembler_->assemble(params, a_, velocity_, external);
+    seconds_.assembly += seconds_since(t0);
+    solve_into(report);
+  }
   check_step(report);
   int changed = assembler_->advance_histories(velocity_);
   while (changed > 0 && scene_.contact && report.fixed_point_passes < scene_.contact->fixed_point_passes) {

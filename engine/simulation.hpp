@@ -31,6 +31,7 @@ struct StepReport {
   bool rebuilt = false;
   bool analyzed = false;
   int fixed_point_passes = 0;
+  int retries = 0;  // adaptive step redone at a smaller dt
   SolveStats solve;
   double max_overlap = 0;  // largest base-sphere overlap -h over listed pairs at the start of the step
 };
@@ -46,6 +47,9 @@ class Simulation {
   static constexpr double kDivergentOverlap = 0.1;
   // Largest non-affine displacement in one step, in units of the smallest radius.
   static constexpr double kDivergentDisplacement = 0.5;
+  // Adaptive steps are redone when the solved motion exceeds max_displacement by more than this factor.
+  static constexpr double kRetryFactor = 2.0;
+  static constexpr int kMaxRetries = 4;
 
   const LeesEdwardsBox& box() const { return box_; }
   const std::vector<Vec3>& positions() const { return x_; }
@@ -74,6 +78,7 @@ class Simulation {
 
  private:
   double choose_dt() const;
+  double fastest_velocity() const;
   void rebuild_if_needed(StepReport& report);
   void solve_into(StepReport& report);
   void check_step(const StepReport& report) const;

@@ -54,7 +54,9 @@ std::string registered_names(PetscFunctionList list) {
   const char** names = nullptr;
   int count = 0;
   if (PetscFunctionListGet(list, &names, &count) != 0 || !names) return "";
-  std::vector<std::string> sorted(names, names + count);
+  std::vector<std::string> sorted;
+  for (int k = 0; k < count; ++k)  // 3.18 counts a terminating null, later versions do not
+    if (names[k]) sorted.emplace_back(names[k]);
   PetscFree(names);
   std::sort(sorted.begin(), sorted.end());
   sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
@@ -69,9 +71,9 @@ bool has_package(const char* name) {
 }
 
 // KSPs whose residual norm can be the unpreconditioned one, so that rtol bounds |b - A x| / |b|, the
-// quantity the engine checks against solver.residual_limit.
+// quantity the engine checks against solver.residual_limit. Measured: cr diverges with it, pipecr lacks it.
 bool supports_true_norm(const std::string& ksp) {
-  for (const char* t : {KSPCG, KSPGROPPCG, KSPPIPECG, KSPPIPECGRR, KSPFCG, KSPPIPEFCG, KSPCR, KSPPIPECR})
+  for (const char* t : {KSPCG, KSPGROPPCG, KSPPIPECG, KSPPIPECGRR, KSPFCG, KSPPIPEFCG})
     if (ksp == t) return true;
   return false;
 }
@@ -101,6 +103,9 @@ struct PetscSolver::Impl {
   std::vector<PetscInt> row_ptr, cols;  // our rows, both triangles, sorted, global column numbers
   std::vector<int> source;              // for each entry of cols: its index in SymmetricCsc::values
   std::vector<PetscScalar> row_values;
+  // AIJ stores our rows in our order (off-rank columns apart), so after the first assembly values can be
+  // written straight into its arrays: MatSetValues' per-entry search was a third of an ICC solve.
+  bool layout_checked = false, direct = false;
 
   long matrix_builds = 0, pc_builds = 0;
   bool pc_current = false;  // a preconditioner exists for the current pattern
@@ -124,6 +129,7 @@ struct PetscSolver::Impl {
   void destroy_matrix();
   void destroy_all();
   void insert_values(const SymmetricCsc& A);
+  bool same_layout() const;
 };
 
 void PetscSolver::Impl::fill_options_database() {
@@ -165,15 +171,16 @@ void PetscSolver::Impl::configure_ksp() {
     check(PCFactorSetMatSolverType(pc, package), "PCFactorSetMatSolverType");
   }
   check(KSPSetTolerances(ksp, options.rtol, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT), "KSPSetTolerances");
-  check(KSPSetInitialGuessNonzero(ksp, PETSC_TRUE), "KSPSetInitialGuessNonzero");
   if (options.estimate_extremes) check(KSPSetComputeSingularValues(ksp, PETSC_TRUE), "KSPSetComputeSingularValues");
-  check(KSPSetFromOptions(ksp), "options");
+  check(KSPSetFromOptions(ksp), "in the PETSc options (solver.petsc_options, --petsc-options, or after --)");
 
   KSPType ksp_final = nullptr;
   PCType pc_final = nullptr;
   check(KSPGetType(ksp, &ksp_final), "KSPGetType");
   check(PCGetType(pc, &pc_final), "PCGetType");
-  // After the options, because -ksp_type may have changed the KSP to one without that norm.
+  // After the options, because -ksp_type may have changed the KSP. preonly refuses a starting guess.
+  check(KSPSetInitialGuessNonzero(ksp, std::strcmp(ksp_final, KSPPREONLY) != 0 ? PETSC_TRUE : PETSC_FALSE),
+        "KSPSetInitialGuessNonzero");
   if (!has_option("-ksp_norm_type"))
     check(KSPSetNormType(ksp, supports_true_norm(ksp_final) ? KSP_NORM_UNPRECONDITIONED : KSP_NORM_DEFAULT),
           "KSPSetNormType");
@@ -210,6 +217,7 @@ void PetscSolver::Impl::destroy_all() {
 
 void PetscSolver::Impl::build_matrix(const SymmetricCsc& A) {
   destroy_matrix();
+  layout_checked = direct = false;
   n = A.n;
   // Whole 6×6 blocks per rank keep a particle's rows together, which pbjacobi and gamg rely on.
   bs = n % 6 == 0 ? 6 : 1;
@@ -285,10 +293,10 @@ void PetscSolver::Impl::build_matrix(const SymmetricCsc& A) {
   if (sbaij) check(MatSetOption(matrix, MAT_IGNORE_LOWER_TRIANGULAR, PETSC_TRUE), "MatSetOption");
   check(MatSetOption(matrix, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE), "MatSetOption");
   check(MatSetOption(matrix, MAT_NO_OFF_PROC_ENTRIES, PETSC_TRUE), "MatSetOption");
-  check(MatSetOption(matrix, MAT_SPD, PETSC_TRUE), "MatSetOption");
-  check(MatSetOption(matrix, MAT_SPD_ETERNAL, PETSC_TRUE), "MatSetOption");
-  check(MatSetOption(matrix, MAT_SYMMETRIC, PETSC_TRUE), "MatSetOption");
-  check(MatSetOption(matrix, MAT_SYMMETRY_ETERNAL, PETSC_TRUE), "MatSetOption");
+  // Hints for PCs and factor packages, not requirements: PETSc 3.18's MPIBAIJ rejects MAT_SPD, though
+  // the generic flag is recorded before it does, so a refusal is ignored.
+  for (MatOption hint : {MAT_SPD, MAT_SPD_ETERNAL, MAT_SYMMETRIC, MAT_SYMMETRY_ETERNAL})
+    MatSetOption(matrix, hint, PETSC_TRUE);
   check(MatCreateVecs(matrix, &x, &b), "MatCreateVecs");
   if (size > 1) check(VecScatterCreateToAll(x, &gather, &x_all), "VecScatterCreateToAll");
 
@@ -300,17 +308,68 @@ void PetscSolver::Impl::build_matrix(const SymmetricCsc& A) {
   ++matrix_builds;
 }
 
+// True when the AIJ arrays hold exactly our entries in our order: the diagonal part (columns of our rows)
+// and the off-diagonal part each row by row with ascending global columns, which is how we built them.
+bool PetscSolver::Impl::same_layout() const {
+  PetscBool aij = PETSC_FALSE;
+  PetscObjectTypeCompareAny(reinterpret_cast<PetscObject>(matrix), &aij, MATSEQAIJ, MATMPIAIJ, "");
+  if (!aij) return false;
+  Mat diag = matrix, off = nullptr;
+  const PetscInt* off_columns = nullptr;  // global column of each off-diagonal column
+  if (size > 1 && MatMPIAIJGetSeqAIJ(matrix, &diag, &off, &off_columns) != 0) return false;
+  const PetscInt local = row1 - row0;
+  auto matches = [&](Mat part, bool diagonal) {
+    PetscInt rows = 0;
+    const PetscInt *ia = nullptr, *ja = nullptr;
+    PetscBool done = PETSC_FALSE;
+    if (MatGetRowIJ(part, 0, PETSC_FALSE, PETSC_FALSE, &rows, &ia, &ja, &done) != 0 || !done) return false;
+    bool same = rows == local;
+    for (PetscInt i = 0; same && i < local; ++i) {
+      PetscInt at = ia[i];
+      for (PetscInt k = row_ptr[i]; same && k < row_ptr[i + 1]; ++k) {
+        const bool here = cols[k] >= row0 && cols[k] < row1;
+        if (here != diagonal) continue;
+        same = at < ia[i + 1] && (diagonal ? ja[at] + row0 : off_columns[ja[at]]) == cols[k];
+        ++at;
+      }
+      same = same && at == ia[i + 1];
+    }
+    MatRestoreRowIJ(part, 0, PETSC_FALSE, PETSC_FALSE, &rows, &ia, &ja, &done);
+    return same;
+  };
+  return matches(diag, true) && (size == 1 || matches(off, false));
+}
+
 void PetscSolver::Impl::insert_values(const SymmetricCsc& A) {
   for (std::size_t k = 0; k < source.size(); ++k) row_values[k] = A.values[source[k]];
-  const PetscInt local = row1 - row0;
-  for (PetscInt i = 0; i < local; ++i) {
-    const PetscInt row = row0 + i;
-    check(MatSetValues(matrix, 1, &row, row_ptr[i + 1] - row_ptr[i], &cols[row_ptr[i]], &row_values[row_ptr[i]],
-                       INSERT_VALUES),
-          "MatSetValues");
+  if (direct) {
+    Mat diag = matrix, off = nullptr;
+    if (size > 1) check(MatMPIAIJGetSeqAIJ(matrix, &diag, &off, nullptr), "MatMPIAIJGetSeqAIJ");
+    PetscScalar *d = nullptr, *o = nullptr;
+    check(MatSeqAIJGetArray(diag, &d), "MatSeqAIJGetArray");
+    if (off) check(MatSeqAIJGetArray(off, &o), "MatSeqAIJGetArray");
+    for (std::size_t k = 0; k < cols.size(); ++k) {
+      if (cols[k] >= row0 && cols[k] < row1) *d++ = row_values[k];
+      else *o++ = row_values[k];
+    }
+    if (off) check(MatSeqAIJRestoreArray(off, &o), "MatSeqAIJRestoreArray");
+    check(MatSeqAIJRestoreArray(diag, &d), "MatSeqAIJRestoreArray");
+  } else {
+    const PetscInt local = row1 - row0;
+    for (PetscInt i = 0; i < local; ++i) {
+      const PetscInt row = row0 + i;
+      check(MatSetValues(matrix, 1, &row, row_ptr[i + 1] - row_ptr[i], &cols[row_ptr[i]], &row_values[row_ptr[i]],
+                         INSERT_VALUES),
+            "MatSetValues");
+    }
   }
+  // Also after a direct write: it marks the matrix changed, which is how a PC knows to rebuild.
   check(MatAssemblyBegin(matrix, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
   check(MatAssemblyEnd(matrix, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
+  if (!layout_checked) {
+    direct = same_layout();
+    layout_checked = true;
+  }
 }
 
 PetscSolver::PetscSolver(const PetscSolverOptions& options) : impl_(std::make_unique<Impl>()) {
@@ -390,10 +449,12 @@ SolveStats PetscSolver::solve(const SymmetricCsc& A, const double* rhs, double* 
   const bool reuse = s.options.reuse_preconditioner > 0 && s.pc_current &&
                      s.solves_on_pc < s.options.reuse_preconditioner;
   check(KSPSetReusePreconditioner(s.ksp, reuse ? PETSC_TRUE : PETSC_FALSE), "KSPSetReusePreconditioner");
-  check(KSPSetUp(s.ksp), "preconditioner setup");
+  check(KSPSetUp(s.ksp), "KSPSetUp");
   PC pc = nullptr;
   check(KSPGetPC(s.ksp, &pc), "KSPGetPC");
-  // bjacobi factors its blocks here, not in KSPSetUp; done now so that it is timed as setup.
+  // Explicitly, so that it is timed as setup: once its operators are set, KSPSetUp leaves new matrix
+  // values to KSPSolve, and bjacobi factors its blocks only in PCSetUpOnBlocks. Both honour the reuse flag.
+  check(PCSetUp(pc), "preconditioner setup");
   check(PCSetUpOnBlocks(pc), "preconditioner setup on blocks");
   if (reuse) {
     ++s.solves_on_pc;
@@ -418,7 +479,7 @@ SolveStats PetscSolver::solve(const SymmetricCsc& A, const double* rhs, double* 
     check(KSPGetIterationNumber(s.ksp, &iterations), "KSPGetIterationNumber");
     stats.iterations += static_cast<int>(iterations);
     if (reason < 0)
-      throw std::runtime_error("PETSc " + s.description + " did not converge: " + KSPConvergedReasons[reason] +
+      throw std::runtime_error(s.description + " did not converge: " + KSPConvergedReasons[reason] +
                                " after " + std::to_string(stats.iterations) + " iterations");
     if (s.size > 1) {
       check(VecScatterBegin(s.gather, s.x, s.x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");

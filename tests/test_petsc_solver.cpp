@@ -1,5 +1,6 @@
 // DESIGN §7, issue 4: the PETSc backend agrees with CHOLMOD on assembled resistance systems, recovers a
 // manufactured solution, and rejects bad names before a run starts.
+#define CATCH_CONFIG_EXTERNAL_INTERFACES  // for the listener that finalises PETSc
 #include <catch2/catch.hpp>
 
 #ifdef STRIBECK_HAVE_PETSC
@@ -203,7 +204,7 @@ TEST_CASE("PETSc describes itself by the types in use, defaults first", "[petsc]
 
 TEST_CASE("PETSc options stay with the solver they were given to", "[petsc]") {
   ensure_petsc();
-  System s(0.62, 100, 2.0, 1e-2);
+  System s(0.55, 100, 2.0, 1e-2);
   const SymmetricCsc& A = s.assembler->matrix();
   const Eigen::VectorXd b = s.assembler->rhs();
   Eigen::VectorXd x = Eigen::VectorXd::Zero(A.n);
