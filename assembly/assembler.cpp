@@ -53,6 +53,47 @@ Vector12 Assembler::gather(std::size_t p, const Eigen::VectorXd& v) const {
 void Assembler::assemble(const AssemblyParameters& params, const std::vector<double>& radii,
                          const Eigen::VectorXd& previous, const Eigen::VectorXd* external) {
   params_ = params;
+  ContactHistory scratch;  // for scenes without a history-carrying component
+  for (std::size_t p = 0; p < pairs_.size(); ++p) {
+    const PairGeometry& g = geometry_[p];
+    const PairKinematics before = pair_kinematics(g, gather(p, previous) + affine_velocity(g.d, params.shear_rate));
+    ContactHistory& hist = any_history_ ? histories_[p] : scratch;
+    for (std::size_t c = 0; c < components_.size(); ++c) responses_[c][p] = components_[c]->evaluate(g, before, params.dt, hist);
+  }
+  if (any_history_) start_histories_ = histories_;
+  build_system(radii, external);
+}
+
+int Assembler::relinearise(const std::vector<double>& radii, const Eigen::VectorXd& iterate,
+                           const Eigen::VectorXd* external) {
+  int moved = 0;
+  for (std::size_t p = 0; p < pairs_.size(); ++p) {
+    const PairGeometry& g = geometry_[p];
+    const Vector12 v = gather(p, iterate) + affine_velocity(g.d, params_.shear_rate);
+    const double separation_rate = normal_operator(g.n).dot(v);
+    PairGeometry ahead = g;
+    ahead.h = g.h + params_.dt * separation_rate;
+    ahead.r = g.r + params_.dt * separation_rate;
+    ahead.d = ahead.r * g.n;
+    for (std::size_t c = 0; c < components_.size(); ++c) {
+      PairResponse& r = responses_[c][p];
+      if (r.has_resistance) continue;
+      // The law's value and tangent at the predicted gap, written in the x^n form F - dt k b·(V + V_aff)
+      // so that the solve, the stress and the histories use it unchanged.
+      ContactHistory copy = any_history_ ? histories_[p] : ContactHistory{};
+      const PairResponse at = components_[c]->evaluate(ahead, PairKinematics{}, params_.dt, copy);
+      const double force = at.normal_force + params_.dt * at.normal_stiffness * separation_rate;
+      if (force != r.normal_force || at.normal_stiffness != r.normal_stiffness) ++moved;
+      r.normal_force = force;
+      r.normal_stiffness = at.normal_stiffness;
+    }
+  }
+  build_system(radii, external);
+  return moved;
+}
+
+void Assembler::build_system(const std::vector<double>& radii, const Eigen::VectorXd* external) {
+  const AssemblyParameters& params = params_;
   pattern_.zero_values();
   rhs_.setZero();
   const int n = static_cast<int>(radii.size());
@@ -61,18 +102,14 @@ void Assembler::assemble(const AssemblyParameters& params, const std::vector<dou
     pattern_.add_diagonal(i, radii[i], 4.0 / 3.0 * radii[i] * radii[i] * radii[i]);
   }
   if (external) rhs_ += *external;
-  ContactHistory scratch;  // for scenes without a history-carrying component
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
     const PairGeometry& g = geometry_[p];
     const Vector12 v_aff = affine_velocity(g.d, params.shear_rate);
-    const PairKinematics before = pair_kinematics(g, gather(p, previous) + v_aff);
-    ContactHistory& hist = any_history_ ? histories_[p] : scratch;
     Matrix12 block;
     bool block_used = false;
     Vector12 force = Vector12::Zero();
     for (std::size_t c = 0; c < components_.size(); ++c) {
-      const PairResponse r = components_[c]->evaluate(g, before, params.dt, hist);
-      responses_[c][p] = r;
+      const PairResponse& r = responses_[c][p];
       if (!r.active()) continue;
       if (!block_used) {
         block.setZero();
@@ -103,7 +140,6 @@ void Assembler::assemble(const AssemblyParameters& params, const std::vector<dou
     rhs_.segment<6>(6 * g.i) += force.head<6>();
     rhs_.segment<6>(6 * g.j) += force.tail<6>();
   }
-  if (any_history_) start_histories_ = histories_;
 }
 
 Vector12 Assembler::end_of_step_force(std::size_t c, std::size_t p, const Eigen::VectorXd& velocity,

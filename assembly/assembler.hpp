@@ -28,6 +28,11 @@ class Assembler {
   void assemble(const AssemblyParameters& p, const std::vector<double>& radii, const Eigen::VectorXd& previous,
                 const Eigen::VectorXd* external);
 
+  // Newton re-linearisation (DESIGN §5): re-evaluates every non-hydrodynamic normal law at the gap the
+  // iterate predicts for the end of the step and rebuilds the system about it; lubrication, directions and
+  // tangential springs stay at x^n. Returns how many pair laws changed.
+  int relinearise(const std::vector<double>& radii, const Eigen::VectorXd& iterate, const Eigen::VectorXd* external);
+
   const SymmetricCsc& matrix() const { return pattern_.matrix(); }
   const Eigen::VectorXd& rhs() const { return rhs_; }
 
@@ -51,6 +56,8 @@ class Assembler {
   const AssemblyParameters& parameters() const { return params_; }
 
  private:
+  void build_system(const std::vector<double>& radii, const Eigen::VectorXd* external);
+
   std::vector<const PairInteraction*> components_;
   bool any_history_ = false;
   BlockPattern pattern_;

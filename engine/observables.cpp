@@ -58,6 +58,8 @@ void ObservableRecorder::add_step(const Simulation& sim, const StepReport& repor
   fixed_point_passes_ += report.fixed_point_passes;
   if (report.fixed_point_passes > 0) ++steps_with_passes_;
   step_retries_ += report.retries;
+  newton_iterations_ += report.newton_iterations;
+  if (report.newton_iterations > 0) ++steps_with_newton_;
   if (report.solve.fell_back) ++fallbacks_;
 }
 

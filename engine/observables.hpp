@@ -29,6 +29,8 @@ class ObservableRecorder {
   long fixed_point_passes() const { return fixed_point_passes_; }
   long steps_with_passes() const { return steps_with_passes_; }
   long step_retries() const { return step_retries_; }
+  long newton_iterations() const { return newton_iterations_; }
+  long steps_with_newton() const { return steps_with_newton_; }
   double max_residual() const { return max_residual_; }
   long fallbacks() const { return fallbacks_; }
 
@@ -47,6 +49,7 @@ class ObservableRecorder {
   long fixed_point_passes_ = 0;
   long steps_with_passes_ = 0;
   long step_retries_ = 0;
+  long newton_iterations_ = 0, steps_with_newton_ = 0;
   long fallbacks_ = 0;
   double max_residual_ = 0;
 };

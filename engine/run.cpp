@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 
 #include "engine/block_average.hpp"
 #include "engine/initial_configuration.hpp"
@@ -13,6 +14,9 @@
 #include "io/h5md_writer.hpp"
 #include "io/json_file.hpp"
 #include "io/progress.hpp"
+#ifdef STRIBECK_HAVE_PETSC
+#include "solver/petsc_session.hpp"
+#endif
 
 namespace stribeck {
 
@@ -67,6 +71,8 @@ nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const Obs
   j["fixed_point_passes"] = rec.fixed_point_passes();
   j["steps_with_fixed_point_passes"] = rec.steps_with_passes();
   j["step_retries"] = rec.step_retries();
+  j["newton_iterations"] = rec.newton_iterations();
+  j["steps_with_newton_iterations"] = rec.steps_with_newton();
   nlohmann::json hist;
   for (const auto& [name, values] : rec.steady_histograms(scene.flow.steady_from)) hist[name] = values;
   hist["gap_bin_centres"] = kGapHistogram.centres();
@@ -85,6 +91,15 @@ nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const Obs
   return j;
 }
 
+// Under mpirun every rank runs the same replicated simulation (DESIGN §7); one of them writes.
+bool writes_output() {
+#ifdef STRIBECK_HAVE_PETSC
+  return PetscSession::rank() == 0;
+#else
+  return true;
+#endif
+}
+
 void write_sample(H5mdWriter& out, const Simulation& sim, const ObservableRecorder& rec,
                   const std::map<std::string, double>& values) {
   for (const auto& [name, v] : values) out.append_observable(name, sim.steps(), sim.time(), sim.strain(), v);
@@ -98,8 +113,9 @@ void write_sample(H5mdWriter& out, const Simulation& sim, const ObservableRecord
 RunOutcome run_scene(const Scene& scene, bool show_progress) {
   const auto wall0 = std::chrono::steady_clock::now();
   RunOutcome outcome;
-  ensure_directory(scene.output.directory);
-  {
+  const bool writer = writes_output();
+  if (writer) {
+    ensure_directory(scene.output.directory);
     std::ofstream resolved(scene.output.directory + "/scene.toml");
     resolved << scene.resolved_toml;
   }
@@ -108,27 +124,30 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
 
   outcome.results_file = scene.output.directory + "/results.h5";
   outcome.summary_file = scene.output.directory + "/summary.json";
-  H5mdWriter out(outcome.results_file, kVersion);
-  double solid = 0;
-  for (double a : config.radii) solid += 4.0 / 3.0 * 3.14159265358979323846 * a * a * a;
-  out.write_parameters(scene.resolved_toml, {{"N", double(config.radii.size())},
-                                             {"phi", solid / (config.box.x() * config.box.y() * config.box.z())},
-                                             {"shear_rate", scene.flow.shear_rate}});
-  out.write_box(config.box);
-  out.write_radius(config.radii);
-  out.append_positions(0, 0, 0, sim.positions());
-  out.write_attribute("/parameters", "solver", sim.solver_description());
-  out.flush();
+  std::optional<H5mdWriter> out;
+  if (writer) {
+    out.emplace(outcome.results_file, kVersion);
+    double solid = 0;
+    for (double a : config.radii) solid += 4.0 / 3.0 * 3.14159265358979323846 * a * a * a;
+    out->write_parameters(scene.resolved_toml, {{"N", double(config.radii.size())},
+                                                {"phi", solid / (config.box.x() * config.box.y() * config.box.z())},
+                                                {"shear_rate", scene.flow.shear_rate}});
+    out->write_box(config.box);
+    out->write_radius(config.radii);
+    out->append_positions(0, 0, 0, sim.positions());
+    out->write_attribute("/parameters", "solver", sim.solver_description());
+    out->flush();
+    out->append_observable("histogram_bins/gap_lambda_c", 0, 0, 0, kGapHistogram.centres());
+    out->append_observable("histogram_bins/mu", 0, 0, 0, kMuHistogram.centres());
+  }
 
   ObservableRecorder rec(scene.contact ? scene.contact->asperity_height : 0.01);
-  out.append_observable("histogram_bins/gap_lambda_c", 0, 0, 0, kGapHistogram.centres());
-  out.append_observable("histogram_bins/mu", 0, 0, 0, kMuHistogram.centres());
-  Progress progress(scene.output.directory, scene.flow.strain, show_progress);
+  Progress progress(scene.output.directory, scene.flow.strain, show_progress && writer);
   double next_sample = scene.output.sample_every;
   double next_snapshot = scene.output.snapshot_every;
   auto sample = [&] {
-    const auto values = rec.close_interval(sim);
-    write_sample(out, sim, rec, values);
+    const auto values = rec.close_interval(sim);  // on every rank: the recorders must stay identical
+    if (out) write_sample(*out, sim, rec, values);
   };
   try {
     while (sim.strain() < scene.flow.strain) {
@@ -142,7 +161,7 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
         next_sample += scene.output.sample_every;
       }
       if (sim.strain() >= next_snapshot) {
-        out.append_positions(sim.steps(), sim.time(), sim.strain(), sim.positions());
+        if (out) out->append_positions(sim.steps(), sim.time(), sim.strain(), sim.positions());
         next_snapshot += scene.output.snapshot_every;
       }
       progress.update(sim.strain());
@@ -155,9 +174,9 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
     if (!rec.empty()) sample();
   }
   progress.finish();
-  out.flush();
+  if (out) out->flush();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  write_json_file(outcome.summary_file, summary_json(scene, sim, rec, outcome, wall));
+  if (writer) write_json_file(outcome.summary_file, summary_json(scene, sim, rec, outcome, wall));
   return outcome;
 }
 

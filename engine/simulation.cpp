@@ -31,9 +31,6 @@ Simulation::Simulation(const Scene& scene, const Configuration& configuration)
   for (const auto& c : components_) raw.push_back(c.get());
   assembler_ = std::make_unique<Assembler>(raw);
   solver_ = make_solver(scene.solver);
-  if (scene.contact && scene.contact->newton_iterations > 0)
-    throw std::runtime_error("contact.newton_iterations > 0: Newton re-linearisation is not implemented yet; "
-                             "use contact.fixed_point_passes");
 }
 
 Simulation::~Simulation() = default;
@@ -68,6 +65,20 @@ void Simulation::solve_into(StepReport& report) {
   if (report.solve.analyzed) {
     report.analyzed = true;
     ++analyses_;
+  }
+}
+
+void Simulation::newton(StepReport& report, const Eigen::VectorXd* external) {
+  if (!scene_.contact || scene_.time.scheme != Scheme::implicit) return;
+  for (int k = 0; k < scene_.contact->newton_iterations; ++k) {
+    const Eigen::VectorXd iterate = velocity_;
+    auto t0 = Clock::now();
+    assembler_->relinearise(a_, iterate, external);
+    seconds_.assembly += seconds_since(t0);
+    solve_into(report);
+    ++report.newton_iterations;
+    const double change = (velocity_ - iterate).cwiseAbs().maxCoeff();
+    if (change <= scene_.contact->newton_tolerance * std::max(velocity_.cwiseAbs().maxCoeff(), shear_rate_)) break;
   }
 }
 
@@ -141,6 +152,7 @@ StepReport Simulation::step() {
     seconds_.assembly += seconds_since(t0);
     solve_into(report);
   }
+  newton(report, external);
   check_step(report);
   int changed = assembler_->advance_histories(velocity_);
   while (changed > 0 && scene_.contact && report.fixed_point_passes < scene_.contact->fixed_point_passes) {
@@ -150,6 +162,7 @@ StepReport Simulation::step() {
     assembler_->assemble(params, a_, velocity_, external);
     seconds_.assembly += seconds_since(t0);
     solve_into(report);
+    newton(report, external);
     check_step(report);
     changed = assembler_->advance_histories(velocity_);
     ++report.fixed_point_passes;

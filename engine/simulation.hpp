@@ -32,6 +32,7 @@ struct StepReport {
   bool analyzed = false;
   int fixed_point_passes = 0;
   int retries = 0;  // adaptive step redone at a smaller dt
+  int newton_iterations = 0;
   SolveStats solve;
   double max_overlap = 0;  // largest base-sphere overlap -h over listed pairs at the start of the step
 };
@@ -82,6 +83,7 @@ class Simulation {
   void rebuild_if_needed(StepReport& report);
   void solve_into(StepReport& report);
   void check_step(const StepReport& report) const;
+  void newton(StepReport& report, const Eigen::VectorXd* external);
   void move(double dt);
 
   Scene scene_;

@@ -136,6 +136,10 @@ void PetscSolver::Impl::fill_options_database() {
   check(PetscOptionsCreate(&db), "PetscOptionsCreate");
   // bjacobi's own default sub-PC (ILU) is not symmetric in general; CG wants ICC blocks.
   if (pc_type == PCBJACOBI) check(PetscOptionsSetValue(db, "-sub_pc_type", "icc"), "default -sub_pc_type");
+  // GAMG's Chebyshev smoothers otherwise reuse the eigenvalue estimate of its prolongator smoothing,
+  // which made the preconditioner indefinite (CG: DIVERGED_INDEFINITE_PC) 20 steps into a φ = 0.62 run.
+  if (pc_type == PCGAMG)
+    check(PetscOptionsSetValue(db, "-pc_gamg_use_sa_esteig", "false"), "default -pc_gamg_use_sa_esteig");
   check(PetscOptionsInsertString(db, options.petsc_options.c_str()),
         "solver.petsc_options = \"" + options.petsc_options + "\"");
   char* global = nullptr;
@@ -178,9 +182,10 @@ void PetscSolver::Impl::configure_ksp() {
   PCType pc_final = nullptr;
   check(KSPGetType(ksp, &ksp_final), "KSPGetType");
   check(PCGetType(pc, &pc_final), "PCGetType");
-  // After the options, because -ksp_type may have changed the KSP. preonly refuses a starting guess.
-  check(KSPSetInitialGuessNonzero(ksp, std::strcmp(ksp_final, KSPPREONLY) != 0 ? PETSC_TRUE : PETSC_FALSE),
-        "KSPSetInitialGuessNonzero");
+  // After the options, because -ksp_type may have changed the KSP; preonly refuses a starting guess.
+  if (!has_option("-ksp_initial_guess_nonzero"))
+    check(KSPSetInitialGuessNonzero(ksp, std::strcmp(ksp_final, KSPPREONLY) != 0 ? PETSC_TRUE : PETSC_FALSE),
+          "KSPSetInitialGuessNonzero");
   if (!has_option("-ksp_norm_type"))
     check(KSPSetNormType(ksp, supports_true_norm(ksp_final) ? KSP_NORM_UNPRECONDITIONED : KSP_NORM_DEFAULT),
           "KSPSetNormType");
@@ -430,7 +435,7 @@ SolveStats PetscSolver::solve(const SymmetricCsc& A, const double* rhs, double* 
   double bb = 0;
   for (int k = 0; k < A.n; ++k) bb += rhs[k] * rhs[k];
   if (bb == 0) {
-    // x = 0 exactly; a KSP would stop on the absolute tolerance somewhere near it.
+    // x = 0 exactly, where a KSP could never meet rtol·|b| = 0 and would run to its iteration limit.
     std::fill(solution, solution + A.n, 0.0);
     return stats;
   }

@@ -9,7 +9,10 @@
 // defaults for the chosen names, then `petsc_options`, then the process-wide database (the command line
 // given to PetscInitialize and PETSC_OPTIONS). It is made the default database only while this solver
 // works, so options are spelled without a prefix (-ksp_monitor, -pc_factor_levels 1, -sub_pc_type ilu,
-// -mat_type sbaij) and two solvers in one process do not see each other's options.
+// -mat_type sbaij) and two solvers in one process do not see each other's options. Our defaults:
+// bjacobi gets ICC blocks (-sub_pc_type icc); gamg gets -pc_gamg_use_sa_esteig false (see the .cpp).
+// The matrix is AIJ with block size 6 unless -mat_type says otherwise: every PC named above works on it,
+// while gamg needs AIJ, pbjacobi is not available for SBAIJ, and CHOLMOD takes neither BAIJ nor bs 6 SBAIJ.
 //
 // Timings: seconds_analysis is matrix and KSP (re)creation on a pattern change; seconds_factorization
 // is value insertion plus preconditioner setup; seconds_solve is KSPSolve plus the gather.

@@ -107,6 +107,12 @@ bool have(const char* package) {
   return PetscHasExternalPackage(package, &has) == 0 && has;
 }
 
+// The binary also passes under mpirun, where ICC becomes ICC per rank and descriptions name the ranks.
+std::string icc_text() { return PetscSession::size() > 1 ? "bjacobi/icc" : "icc"; }
+std::string ranks_text() {
+  return PetscSession::size() > 1 ? " ranks=" + std::to_string(PetscSession::size()) : "";
+}
+
 std::vector<std::string> preconditioners() {
   std::vector<std::string> pcs = {"pbjacobi", "jacobi", "icc", "bjacobi", "gamg", "cholesky"};
   if (have("hypre")) pcs.push_back("hypre");
@@ -174,7 +180,7 @@ TEST_CASE("PETSc rebuilds its matrix only on a pattern change and its preconditi
   PetscSolverOptions o = petsc("icc", 1e-9);
   o.reuse_preconditioner = 2;
   PetscSolver solver(o);
-  CHECK(solver.describe() == "petsc cg+icc rtol=1e-09 reuse=2");
+  CHECK(solver.describe() == "petsc cg+" + icc_text() + " rtol=1e-09 reuse=2" + ranks_text());
   Eigen::VectorXd x = Eigen::VectorXd::Zero(A.n);
   CHECK(solver.solve(A, b.data(), x.data()).analyzed);
   for (int k = 0; k < 3; ++k) {
@@ -190,16 +196,21 @@ TEST_CASE("PETSc rebuilds its matrix only on a pattern change and its preconditi
   CHECK(solver.solve(A, b.data(), x.data()).analyzed);
   CHECK(solver.matrix_builds() == 2);
   CHECK(solver.preconditioner_builds() == 3);
+  // b = 0: x = 0 exactly, where rtol·|b| = 0 would leave a KSP running to its iteration limit.
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(A.n);
+  const SolveStats st = solver.solve(A, zero.data(), x.data());
+  CHECK(x.isZero(0));
+  CHECK(st.relative_residual == 0);
 }
 
 TEST_CASE("PETSc describes itself by the types in use, defaults first", "[petsc]") {
   ensure_petsc();
-  CHECK(PetscSolver(PetscSolverOptions{}).describe() == "petsc cg+icc rtol=1e-08");
-  CHECK(PetscSolver(petsc("bjacobi", 1e-6)).describe() == "petsc cg+bjacobi/icc rtol=1e-06");
+  CHECK(PetscSolver(PetscSolverOptions{}).describe() == "petsc cg+" + icc_text() + " rtol=1e-08" + ranks_text());
+  CHECK(PetscSolver(petsc("bjacobi", 1e-6)).describe() == "petsc cg+bjacobi/icc rtol=1e-06" + ranks_text());
   CHECK_THAT(PetscSolver(petsc("cholesky", 1e-6)).describe(), Contains("cg+cholesky("));
   // Options win over the names: the user's command line is the last word.
   CHECK(PetscSolver(petsc("icc", 1e-6, "-ksp_type minres -pc_type jacobi")).describe() ==
-        "petsc minres+jacobi rtol=1e-06");
+        "petsc minres+jacobi rtol=1e-06" + ranks_text());
 }
 
 TEST_CASE("PETSc options stay with the solver they were given to", "[petsc]") {
