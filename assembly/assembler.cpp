@@ -93,53 +93,69 @@ int Assembler::relinearise(const std::vector<double>& radii, const Eigen::Vector
 }
 
 void Assembler::build_system(const std::vector<double>& radii, const Eigen::VectorXd* external) {
-  const AssemblyParameters& params = params_;
   pattern_.zero_values();
-  rhs_.setZero();
   const int n = static_cast<int>(radii.size());
   for (int i = 0; i < n; ++i) {
     // Stokes drag 6πη0 a = a and rotational drag 8πη0 a³ = (4/3) a³ with η0 = 1/(6π) (DESIGN §1).
     pattern_.add_diagonal(i, radii[i], 4.0 / 3.0 * radii[i] * radii[i] * radii[i]);
   }
-  if (external) rhs_ += *external;
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
     const PairGeometry& g = geometry_[p];
-    const Vector12 v_aff = affine_velocity(g.d, params.shear_rate);
     Matrix12 block;
     bool block_used = false;
-    Vector12 force = Vector12::Zero();
     for (std::size_t c = 0; c < components_.size(); ++c) {
       const PairResponse& r = responses_[c][p];
-      if (!r.active()) continue;
+      const bool stiff = params_.implicit && (r.normal_stiffness > 0 || r.tangential_stiffness > 0);
+      if (!r.has_resistance && !stiff) continue;
       if (!block_used) {
         block.setZero();
         block_used = true;
       }
-      if (r.has_resistance) {
-        const Matrix12 R = resistance_block(g.n, r.resistance);
-        block += R;
-        force -= R * strain_velocity(g.n, g.ai, g.aj, params.shear_rate);
-      }
-      force += generalised_force(g, r.normal_force, r.tangential_force);
-      if (!params.implicit) continue;
+      if (r.has_resistance) block += resistance_block(g.n, r.resistance);
+      if (!params_.implicit) continue;
       if (r.normal_stiffness > 0) {
         const Vector12 b = normal_operator(g.n);
-        const double k = params.dt * r.normal_stiffness;
-        block.noalias() += k * b * b.transpose();
-        force -= k * b * b.dot(v_aff);
+        block.noalias() += params_.dt * r.normal_stiffness * b * b.transpose();
       }
       if (r.tangential_stiffness > 0) {
         const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
-        const double k = params.dt * r.tangential_stiffness;
-        block.noalias() += k * S.transpose() * S;
-        force -= k * S.transpose() * (S * v_aff);
+        block.noalias() += params_.dt * r.tangential_stiffness * S.transpose() * S;
       }
     }
-    if (!block_used) continue;
-    pattern_.add_pair(static_cast<int>(p), block);
-    rhs_.segment<6>(6 * g.i) += force.head<6>();
-    rhs_.segment<6>(6 * g.j) += force.tail<6>();
+    if (block_used) pattern_.add_pair(static_cast<int>(p), block);
   }
+  rhs_ = rhs_at(params_.shear_rate, external);
+}
+
+Eigen::VectorXd Assembler::rhs_at(double shear_rate, const Eigen::VectorXd* external) const {
+  Eigen::VectorXd rhs = external ? *external : Eigen::VectorXd::Zero(rhs_.size());
+  for (std::size_t p = 0; p < pairs_.size(); ++p) {
+    const PairGeometry& g = geometry_[p];
+    const Vector12 v_aff = affine_velocity(g.d, shear_rate);
+    Vector12 force = Vector12::Zero();
+    bool used = false;
+    for (std::size_t c = 0; c < components_.size(); ++c) {
+      const PairResponse& r = responses_[c][p];
+      if (!r.active()) continue;
+      used = true;
+      if (r.has_resistance)
+        force -= resistance_block(g.n, r.resistance) * strain_velocity(g.n, g.ai, g.aj, shear_rate);
+      force += generalised_force(g, r.normal_force, r.tangential_force);
+      if (!params_.implicit) continue;
+      if (r.normal_stiffness > 0) {
+        const Vector12 b = normal_operator(g.n);
+        force -= params_.dt * r.normal_stiffness * b * b.dot(v_aff);
+      }
+      if (r.tangential_stiffness > 0) {
+        const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
+        force -= params_.dt * r.tangential_stiffness * S.transpose() * (S * v_aff);
+      }
+    }
+    if (!used) continue;
+    rhs.segment<6>(6 * g.i) += force.head<6>();
+    rhs.segment<6>(6 * g.j) += force.tail<6>();
+  }
+  return rhs;
 }
 
 Vector12 Assembler::end_of_step_force(std::size_t c, std::size_t p, const Eigen::VectorXd& velocity,

@@ -33,6 +33,11 @@ class Assembler {
   // tangential springs stay at x^n. Returns how many pair laws changed.
   int relinearise(const std::vector<double>& radii, const Eigen::VectorXd& iterate, const Eigen::VectorXd* external);
 
+  // The right-hand side of the assembled system at another shear rate (it is affine in γ̇; the matrix is
+  // not affected): stress control solves for the rate that gives the target stress.
+  Eigen::VectorXd rhs_at(double shear_rate, const Eigen::VectorXd* external) const;
+  void set_shear_rate(double rate) { params_.shear_rate = rate; }
+
   const SymmetricCsc& matrix() const { return pattern_.matrix(); }
   const Eigen::VectorXd& rhs() const { return rhs_; }
 

@@ -51,6 +51,11 @@ void ObservableRecorder::add_step(const Simulation& sim, const StepReport& repor
   accumulate("pressure", -particle.trace() / 3.0, w);
   accumulate("shear_stress", total(0, 1), w);
   accumulate("max_overlap", report.max_overlap, w);
+  accumulate("shear_rate", rate, w);
+  // Solver cost per step, unweighted: a mean over steps, not over time.
+  solver_sums_["solver/iterations"] += report.solve.iterations;
+  solver_sums_["solver/seconds_per_step"] +=
+      report.solve.seconds_analysis + report.solve.seconds_factorization + report.solve.seconds_solve;
   weight_ += w;
   ++steps_in_interval_;
   interval_residual_ = std::max(interval_residual_, report.solve.relative_residual);
@@ -67,6 +72,8 @@ std::map<std::string, double> ObservableRecorder::close_interval(const Simulatio
   std::map<std::string, double> out;
   for (const auto& [name, sum] : sums_) out[name] = sum / weight_;
   out["dt"] = weight_ / steps_in_interval_;
+  for (auto& [name, sum] : solver_sums_) out[name] = sum / steps_in_interval_;
+  solver_sums_.clear();
   out["solver/max_relative_residual"] = interval_residual_;
   last_histograms_.clear();
   for (auto& [name, sum] : histogram_sums_) {

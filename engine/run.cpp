@@ -64,6 +64,15 @@ nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const Obs
     averages["eta_r/total"]["includes_einstein"] = true;
   }
   j["averages"] = averages;
+  if (scene.flow.control == FlowControl::stress && averages.contains("shear_rate")) {
+    // η_r = (σ_xy/σ0)/γ̂ with the time-averaged rate: the viscosity of the controlled-stress flow curve.
+    const double rate = averages["shear_rate"]["mean"].get<double>();
+    const double rate_error = averages["shear_rate"]["error"].get<double>();
+    j["stress_control"] = {{"target_stress", scene.flow.stress},
+                           {"mean_shear_rate", rate},
+                           {"eta_r", scene.flow.stress / rate},
+                           {"eta_r_error", scene.flow.stress * rate_error / (rate * rate)}};
+  }
   j["steps"] = sim.steps();
   j["steps_per_unit_strain"] = sim.strain() > 0 ? sim.steps() / sim.strain() : 0.0;
   j["neighbour_rebuilds"] = sim.neighbours().builds();

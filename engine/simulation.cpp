@@ -38,7 +38,7 @@ Simulation::~Simulation() = default;
 // Largest non-affine translation speed; the shear rate is a floor so that the affine motion of neighbours
 // one radius apart also moves at most max_displacement per step.
 double Simulation::fastest_velocity() const {
-  double vmax = shear_rate_;
+  double vmax = std::abs(shear_rate_);
   for (std::size_t i = 0; i < x_.size(); ++i) vmax = std::max(vmax, velocity_.segment<3>(6 * i).norm());
   return vmax;
 }
@@ -58,7 +58,11 @@ void Simulation::rebuild_if_needed(StepReport& report) {
 }
 
 void Simulation::solve_into(StepReport& report) {
-  report.solve = solver_->solve(assembler_->matrix(), assembler_->rhs().data(), velocity_.data());
+  if (scene_.flow.control == FlowControl::stress) {
+    solve_stress_controlled(report);
+  } else {
+    report.solve = solver_->solve(assembler_->matrix(), assembler_->rhs().data(), velocity_.data());
+  }
   seconds_.analysis += report.solve.seconds_analysis;
   seconds_.factorization += report.solve.seconds_factorization;
   seconds_.solve += report.solve.seconds_solve;
@@ -66,6 +70,31 @@ void Simulation::solve_into(StepReport& report) {
     report.analyzed = true;
     ++analyses_;
   }
+}
+
+// Under stress control the rate is an unknown too. The right-hand side is affine in γ̇ and the matrix does
+// not depend on it, so V'(γ̇) = V0 + γ̇ V1 from one factorization and two solves; the end-of-step stress is
+// then affine in γ̇ as well, and the target fixes γ̇ exactly (to round-off) every step.
+void Simulation::solve_stress_controlled(StepReport& report) {
+  const SymmetricCsc& A = assembler_->matrix();
+  const Eigen::VectorXd* external = external_.size() ? &external_ : nullptr;
+  const Eigen::VectorXd b0 = assembler_->rhs_at(0.0, external);
+  const Eigen::VectorXd b1 = assembler_->rhs_at(1.0, external) - b0;
+  Eigen::VectorXd v0 = velocity_, v1 = Eigen::VectorXd::Zero(velocity_.size());
+  report.solve = solver_->solve(A, b0.data(), v0.data());
+  const SolveStats second = solver_->solve_again(A, b1.data(), v1.data());
+  report.solve.seconds_solve += second.seconds_solve;
+  report.solve.iterations += second.iterations;
+  assembler_->set_shear_rate(0.0);
+  const double sigma0 = compute_stress(*assembler_, v0, box_.volume(), 0.0).total()(0, 1);
+  assembler_->set_shear_rate(1.0);
+  const double sigma1 = compute_stress(*assembler_, v0 + v1, box_.volume(), 1.0).total()(0, 1);
+  const double target = scene_.flow.stress / (6.0 * 3.14159265358979323846);  // σ0 = F_r/(6π a²) (DESIGN §1)
+  shear_rate_ = (target - sigma0) / (sigma1 - sigma0);
+  assembler_->set_shear_rate(shear_rate_);
+  velocity_ = v0 + shear_rate_ * v1;
+  const Eigen::VectorXd b = b0 + shear_rate_ * b1;
+  report.solve.relative_residual = relative_residual(A, b.data(), velocity_.data());
 }
 
 void Simulation::newton(StepReport& report, const Eigen::VectorXd* external) {

@@ -84,6 +84,7 @@ class Simulation {
   void solve_into(StepReport& report);
   void check_step(const StepReport& report) const;
   void newton(StepReport& report, const Eigen::VectorXd* external);
+  void solve_stress_controlled(StepReport& report);
   void move(double dt);
 
   Scene scene_;

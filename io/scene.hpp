@@ -21,8 +21,12 @@ struct ParticlesSection {
   std::string configuration;           // optional file of "x y z radius" lines; box must then be given
 };
 
+enum class FlowControl { rate, stress };
+
 struct FlowSection {
-  double shear_rate = 0.1;  // γ̂ = γ̇/γ0
+  FlowControl control = FlowControl::rate;
+  double stress = 1.0;      // target σ_xy/σ0 for control = "stress" (the paper's unit, σ0 = F_r/(6π a²))
+  double shear_rate = 0.1;  // γ̂ = γ̇/γ0 (the starting rate under stress control)
   double strain = 2.0;      // total strain of the run
   double steady_from = 1.0; // averages over strain >= steady_from
 };

@@ -488,6 +488,8 @@ Schema<FlowSection> flow_schema() {
       real("shear_rate", &F::shear_rate, above(0)),
       real("strain", &F::strain, above(0)),
       real("steady_from", &F::steady_from, at_least(0)),
+      choice("control", &F::control, {{"rate", FlowControl::rate}, {"stress", FlowControl::stress}}),
+      real("stress", &F::stress, above(0)),
   };
   s.finish = [](F& f, const Context& c) {
     if (f.steady_from >= f.strain)

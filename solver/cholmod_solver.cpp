@@ -99,7 +99,19 @@ SolveStats CholmodSolver::solve(const SymmetricCsc& A, const double* b, double* 
   }
   stats.seconds_factorization = seconds_since(t0);
 
-  t0 = Clock::now();
+  back_substitute(A, b, x, stats);
+  return stats;
+}
+
+SolveStats CholmodSolver::solve_again(const SymmetricCsc& A, const double* b, double* x) {
+  if (!factor_) return solve(A, b, x);
+  SolveStats stats;
+  back_substitute(A, b, x, stats);
+  return stats;
+}
+
+void CholmodSolver::back_substitute(const SymmetricCsc& A, const double* b, double* x, SolveStats& stats) {
+  const auto t0 = Clock::now();
   cholmod_dense rhs;
   std::memset(&rhs, 0, sizeof rhs);
   rhs.nrow = rhs.d = rhs.nzmax = static_cast<size_t>(A.n);
@@ -112,7 +124,6 @@ SolveStats CholmodSolver::solve(const SymmetricCsc& A, const double* b, double* 
   std::memcpy(x, solution_->x, sizeof(double) * A.n);
   stats.seconds_solve = seconds_since(t0);
   stats.relative_residual = relative_residual(A, b, x);
-  return stats;
 }
 
 }  // namespace stribeck

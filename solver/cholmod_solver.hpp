@@ -24,11 +24,13 @@ class CholmodSolver final : public LinearSolver {
 
   std::string describe() const override;
   SolveStats solve(const SymmetricCsc& A, const double* b, double* x) override;
+  SolveStats solve_again(const SymmetricCsc& A, const double* b, double* x) override;
   long analyses() const { return analyses_; }
 
  private:
   void analyze(const SymmetricCsc& A, bool supernodal);
   void free_factor();
+  void back_substitute(const SymmetricCsc& A, const double* b, double* x, SolveStats& stats);
 
   CholmodOptions options_;
   cholmod_common_struct* common_;

@@ -24,6 +24,8 @@ class LinearSolver {
   virtual std::string describe() const = 0;
   // x holds a starting guess on entry for iterative backends; it is overwritten with the solution.
   virtual SolveStats solve(const SymmetricCsc& A, const double* b, double* x) = 0;
+  // Another right-hand side for the matrix of the last solve(): a direct backend reuses its factor.
+  virtual SolveStats solve_again(const SymmetricCsc& A, const double* b, double* x) { return solve(A, b, x); }
 };
 
 // |b - A x| / |b| (1 when b = 0 and x != 0 is not a solution; 0 when both vanish).

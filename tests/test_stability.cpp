@@ -44,7 +44,10 @@ TEST_CASE("φ = 0.57 log-decay friction at γ̂ = 50", "[stability]") {
 }
 
 TEST_CASE("φ = 0.60 constant μ = 1 at γ̂ = 10", "[stability]") {
-  run_stable("constant_mu.toml", {"flow.shear_rate=10", "particles.volume_fraction=0.60"});
+  // The paper's rough-contact model with a constant μ = 1: h_r = 0.01 gives the overlap bound a meaning
+  // (the smooth linear-spring scene cases/constant_mu.toml has h_r = 0).
+  run_stable("paper/phi057_log_decay.toml", {"flow.shear_rate=10", "particles.volume_fraction=0.60",
+                                             "contact.friction=constant", "contact.mu=1"});
 }
 
 TEST_CASE("φ = 0.64 frictionless at γ̂ = 1", "[stability]") {

@@ -1,0 +1,357 @@
+#include "io/scan_file.hpp"
+
+#include <toml.hpp>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <tuple>
+
+#include "io/scene_reader.hpp"
+
+namespace stribeck {
+namespace {
+
+namespace fs = std::filesystem;
+using Value = toml::value;
+
+// Beyond this a point directory name nears the 255-byte file-name limit of common file systems.
+constexpr std::size_t kMaxNameLength = 200;
+constexpr int kMaxJobs = 1024;
+
+// ------------------------------------------------------------------------------------------------
+// Value text. Overrides must read back as the same TOML value; labels must be short and file-name safe.
+
+std::string shortest(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);  // shortest text that reads back to x
+  return std::string(buf, r.ptr);
+}
+
+std::string quote(const std::string& s) {
+  std::string out = "\"";
+  for (unsigned char ch : s) {
+    if (ch == '"' || ch == '\\') {
+      out += '\\';
+      out += static_cast<char>(ch);
+    } else if (ch < 0x20 || ch == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(ch));
+      out += buf;
+    } else {
+      out += static_cast<char>(ch);
+    }
+  }
+  return out + "\"";
+}
+
+bool is_plain_value(const Value& v) {
+  switch (v.type()) {
+    case toml::value_t::boolean:
+    case toml::value_t::integer:
+    case toml::value_t::floating:
+    case toml::value_t::string: return true;
+    case toml::value_t::array:
+      return std::all_of(v.as_array().begin(), v.as_array().end(), [](const Value& x) { return is_plain_value(x); });
+    default: return false;
+  }
+}
+
+std::string toml_text(const Value& v) {
+  switch (v.type()) {
+    case toml::value_t::boolean: return v.as_boolean() ? "true" : "false";
+    case toml::value_t::integer: return std::to_string(v.as_integer());
+    case toml::value_t::floating: {
+      // A float must stay a float ("2.0", not "2"): integer-only keys reject floats and the other way round.
+      std::string s = shortest(v.as_floating());
+      if (s.find_first_of(".en") == std::string::npos) s += ".0";
+      return s;
+    }
+    case toml::value_t::string: return quote(v.as_string().str);
+    case toml::value_t::array: {
+      std::string out = "[";
+      for (const Value& x : v.as_array()) out += (out.size() > 1 ? ", " : "") + toml_text(x);
+      return out + "]";
+    }
+    default: {  // tables and dates are rejected; shown as TOML wrote them
+      std::string s = toml::format(v);
+      while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
+      return s;
+    }
+  }
+}
+
+std::string label_text(const Value& v) {
+  switch (v.type()) {
+    case toml::value_t::floating: return shortest(v.as_floating());
+    case toml::value_t::string: return v.as_string().str;
+    case toml::value_t::array: {
+      std::string out;
+      for (const Value& x : v.as_array()) out += (out.empty() ? "" : ",") + label_text(x);
+      return out;
+    }
+    default: return toml_text(v);
+  }
+}
+
+std::string file_name_safe(const std::string& s) {
+  std::string out;
+  for (unsigned char ch : s) out += std::isalnum(ch) || std::string("._+,-").find(static_cast<char>(ch)) != std::string::npos
+                                        ? static_cast<char>(ch)
+                                        : '_';
+  return out;
+}
+
+bool is_bare_key(const std::string& s) {
+  return !s.empty() &&
+         std::all_of(s.begin(), s.end(), [](unsigned char ch) { return std::isalnum(ch) || ch == '_' || ch == '-'; });
+}
+
+bool is_section_key(const std::string& key) {
+  const auto dot = key.find('.');
+  return dot != std::string::npos && is_bare_key(key.substr(0, dot)) && is_bare_key(key.substr(dot + 1));
+}
+
+// ------------------------------------------------------------------------------------------------
+// The three key tables.
+
+struct Entry {
+  std::string key;  // section.key
+  const Value* value;
+  std::tuple<unsigned, unsigned> at;  // line and column in the file
+};
+
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const std::string& message) const { throw ScanError(source_ + ": " + message); }
+
+  // Quoted ("flow.strain" = 2) and dotted (flow.strain = 2) keys both name flow.strain. toml11 keeps no order,
+  // so entries are sorted by their place in the file: the grid's first key varies slowest, as written.
+  std::vector<Entry> entries(const Value& root, const std::string& table) const {
+    std::vector<Entry> out;
+    const auto& top = root.as_table();
+    const auto it = top.find(table);
+    if (it == top.end()) return out;
+    if (!it->second.is_table())
+      fail(table + " = " + toml_text(it->second) + ": must be a section [" + table + "] of \"section.key\" = " +
+           (table == "set" ? "value" : "[values]") + " lines");
+    flatten(it->second, "", table, out);
+    std::sort(out.begin(), out.end(), [](const Entry& a, const Entry& b) { return a.at < b.at; });
+    for (std::size_t i = 1; i < out.size(); ++i)
+      if (out[i].key == out[i - 1].key) fail("[" + table + "] " + out[i].key + " is given twice");
+    return out;
+  }
+
+  void check_value(const std::string& table, const std::string& key, const Value& v, const Value& shown) const {
+    if (!is_plain_value(v))
+      fail("[" + table + "] " + key + " = " + toml_text(shown) + ": values must be numbers, strings, booleans or " +
+           "lists of them");
+  }
+
+ private:
+  void flatten(const Value& t, const std::string& prefix, const std::string& table, std::vector<Entry>& out) const {
+    for (const auto& [k, v] : t.as_table()) {
+      const std::string key = prefix.empty() ? k : prefix + "." + k;
+      if (v.is_table()) {
+        flatten(v, key, table, out);
+        continue;
+      }
+      if (!is_section_key(key))
+        fail("[" + table + "] key \"" + key + "\": must be a scene key section.key, e.g. \"flow.shear_rate\"");
+      const auto loc = v.location();
+      out.push_back({key, &v, {loc.line(), loc.column()}});
+    }
+  }
+
+  std::string source_;
+};
+
+ScanValue scan_value(const Value& v) {
+  ScanValue s;
+  s.toml = toml_text(v);
+  s.label = label_text(v);
+  if (v.is_integer()) s.number = static_cast<double>(v.as_integer());
+  if (v.is_floating()) s.number = v.as_floating();
+  return s;
+}
+
+ScanColumnKind column_kind(const std::vector<const Value*>& values) {
+  const bool integers = std::all_of(values.begin(), values.end(), [](const Value* v) { return v->is_integer(); });
+  const bool numbers = std::all_of(values.begin(), values.end(),
+                                   [](const Value* v) { return v->is_integer() || v->is_floating(); });
+  return integers ? ScanColumnKind::integer : numbers ? ScanColumnKind::real : ScanColumnKind::text;
+}
+
+// Key labels drop the section unless two varied keys would then look alike (repulsion.force, nondlvo.force).
+std::vector<std::string> key_labels(const std::vector<std::string>& keys) {
+  std::map<std::string, int> uses;
+  auto short_of = [](const std::string& k) { return k.substr(k.find('.') + 1); };
+  for (const auto& k : keys) ++uses[short_of(k)];
+  std::vector<std::string> labels;
+  for (const auto& k : keys) labels.push_back(uses[short_of(k)] > 1 ? k : short_of(k));
+  return labels;
+}
+
+}  // namespace
+
+ScanFile parse_scan(const std::string& toml_text_in, const std::string& source) {
+  Reader r(source);
+  Value root;
+  try {
+    std::istringstream in(toml_text_in);
+    root = toml::parse(in, source);
+  } catch (const std::exception& e) {  // toml::syntax_error, with line and column
+    throw ScanError(source + ": TOML syntax error: " + e.what());
+  }
+
+  const std::set<std::string> allowed{"base", "output", "jobs", "set", "grid", "zip"};
+  std::map<std::string, const Value*> top;  // sorted, so the first problem reported does not depend on hashing
+  for (const auto& [k, v] : root.as_table()) top[k] = &v;
+  for (const auto& [k, v] : top)
+    if (!allowed.count(k))
+      r.fail("unknown " + std::string(v->is_table() ? "section [" + k + "]" : "top-level key " + k) +
+             "; allowed: base, output, jobs, [set], [grid], [zip]");
+
+  ScanFile scan;
+  scan.source = source;
+  if (!top.count("base")) r.fail("base is missing: give the scene file to scan, relative to the scan file");
+  const Value& base = *top.at("base");
+  if (!base.is_string() || base.as_string().str.empty())
+    r.fail("base = " + toml_text(base) + ": must be the scene file (a non-empty string), relative to the scan file");
+  fs::path base_path(base.as_string().str);
+  if (base_path.is_relative()) base_path = fs::path(source).parent_path() / base_path;
+  scan.base = base_path.lexically_normal().string();
+  std::error_code ec;
+  if (!fs::is_regular_file(scan.base, ec))
+    r.fail("base = " + toml_text(base) + ": no such scene file (looked for '" + scan.base + "')");
+
+  if (!top.count("output")) r.fail("output is missing: give the directory that receives one directory per point");
+  const Value& output = *top.at("output");
+  if (!output.is_string() || output.as_string().str.empty())
+    r.fail("output = " + toml_text(output) + ": must be a directory (a non-empty string)");
+  scan.output = output.as_string().str;
+
+  if (top.count("jobs")) {
+    const Value& jobs = *top.at("jobs");
+    if (!jobs.is_integer() || jobs.as_integer() < 1 || jobs.as_integer() > kMaxJobs)
+      r.fail("jobs = " + toml_text(jobs) + ": must be an integer from 1 to " + std::to_string(kMaxJobs));
+    scan.jobs = static_cast<int>(jobs.as_integer());
+  }
+
+  const std::vector<Entry> set = r.entries(root, "set"), grid = r.entries(root, "grid"), zip = r.entries(root, "zip");
+  std::map<std::string, std::string> table_of;
+  const std::pair<const char*, const std::vector<Entry>*> tables[] = {{"set", &set}, {"grid", &grid}, {"zip", &zip}};
+  for (const auto& [table, entries] : tables)
+    for (const Entry& e : *entries) {
+      if (e.key == "output.directory")
+        r.fail("[" + std::string(table) + "] output.directory: the scan sets it, to " + scan.output +
+               "/<point name>; change output instead");
+      if (auto [it, fresh] = table_of.emplace(e.key, table); !fresh)
+        r.fail(e.key + " is given in both [" + it->second + "] and [" + table + "]; give each key once");
+    }
+
+  for (const Entry& e : set) r.check_value("set", e.key, *e.value, *e.value);
+  auto list_of = [&](const std::string& table, const Entry& e) {
+    if (!e.value->is_array() || e.value->as_array().empty())
+      r.fail("[" + table + "] " + e.key + " = " + toml_text(*e.value) +
+             ": must be a non-empty list of values, e.g. [0.1, 1.0]");
+    std::vector<const Value*> values;
+    for (const Value& v : e.value->as_array()) {
+      r.check_value(table, e.key, v, *e.value);
+      values.push_back(&v);
+    }
+    return values;
+  };
+
+  // Axes of the product: one per grid key, and the zip lists together as one more.
+  std::vector<std::vector<std::vector<const Value*>>> axes;  // axis -> position -> value per key of the axis
+  for (const Entry& e : grid) {
+    scan.varied_keys.push_back(e.key);
+    const auto values = list_of("grid", e);
+    scan.kinds.push_back(column_kind(values));
+    std::vector<std::vector<const Value*>> axis;
+    for (const Value* v : values) axis.push_back({v});
+    axes.push_back(axis);
+  }
+  if (!zip.empty()) {
+    std::vector<std::vector<const Value*>> lists;
+    for (const Entry& e : zip) {
+      scan.varied_keys.push_back(e.key);
+      lists.push_back(list_of("zip", e));
+      scan.kinds.push_back(column_kind(lists.back()));
+      if (lists.back().size() != lists.front().size())
+        r.fail("[zip] lists must have equal lengths: " + zip.front().key + " has " +
+               std::to_string(lists.front().size()) + " values, " + e.key + " has " +
+               std::to_string(lists.back().size()));
+    }
+    std::vector<std::vector<const Value*>> axis(lists.front().size());
+    for (std::size_t i = 0; i < axis.size(); ++i)
+      for (const auto& list : lists) axis[i].push_back(list[i]);
+    axes.push_back(axis);
+  }
+  if (axes.empty()) r.fail("no [grid] or [zip] lists: nothing to scan (run a single scene with stribeck run)");
+
+  std::vector<std::string> fixed;
+  for (const Entry& e : set) fixed.push_back(e.key + "=" + toml_text(*e.value));
+  const std::vector<std::string> labels = key_labels(scan.varied_keys);
+  std::map<std::string, std::size_t> point_of_name;
+  std::vector<std::size_t> index(axes.size(), 0);
+  while (true) {
+    ScanPoint p;
+    for (std::size_t a = 0; a < axes.size(); ++a)
+      for (const Value* v : axes[a][index[a]]) p.values.push_back(scan_value(*v));
+    p.overrides = fixed;
+    for (std::size_t k = 0; k < p.values.size(); ++k) {
+      p.name += (k ? "__" : "") + labels[k] + "=" + file_name_safe(p.values[k].label);
+      p.overrides.push_back(scan.varied_keys[k] + "=" + p.values[k].toml);
+    }
+    if (p.name.size() > kMaxNameLength)
+      r.fail("point " + p.name + ": the directory name is longer than " + std::to_string(kMaxNameLength) +
+             " characters; vary fewer keys or use shorter values");
+    if (auto [it, fresh] = point_of_name.emplace(p.name, scan.points.size()); !fresh)
+      r.fail("two points share the directory name " + p.name + " (values that differ only in characters not allowed "
+             "in file names, or a value listed twice)");
+    p.directory = (fs::path(scan.output) / p.name).string();
+    p.overrides.push_back("output.directory=" + quote(p.directory));
+    scan.points.push_back(std::move(p));
+
+    std::size_t a = axes.size();
+    while (a > 0 && ++index[a - 1] == axes[a - 1].size()) index[--a] = 0;
+    if (a == 0) break;
+  }
+  return scan;
+}
+
+ScanFile read_scan_file(const std::string& path) {
+  std::error_code ec;
+  std::ifstream in;
+  if (!fs::is_directory(path, ec)) in.open(path, std::ios::binary);
+  if (!in.is_open()) throw ScanError("cannot open scan file '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scan(text.str(), path);
+}
+
+std::vector<Scene> validate_points(const ScanFile& scan) {
+  std::vector<Scene> scenes;
+  for (const ScanPoint& p : scan.points) {
+    try {
+      scenes.push_back(read_scene(scan.base, p.overrides));
+    } catch (const SceneError& e) {
+      throw ScanError(scan.source + ": point " + p.name + ": " + e.what());
+    }
+  }
+  return scenes;
+}
+
+}  // namespace stribeck
