@@ -12,37 +12,6 @@ using namespace stribeck;
 
 namespace {
 
-struct System {
-  Configuration config;
-  LeesEdwardsBox box;
-  std::vector<InteractionPtr> components;
-  std::unique_ptr<Assembler> assembler;
-  NeighbourList list;
-  System(double phi, int n, double offset, double dt)
-      : config(generate_configuration([&] {
-          ConfigurationRequest r;
-          r.count = n;
-          r.volume_fraction = phi;
-          r.seed = 17;
-          return r;
-        }())),
-        box(config.box),
-        components(make_interactions(testing::lubrication_repulsion_scene())),
-        list([this](double ai, double aj) { return interaction_range(components, ai, aj); }, 0.3) {
-    box.set_offset(offset);
-    std::vector<const PairInteraction*> raw;
-    for (auto& c : components) raw.push_back(c.get());
-    assembler = std::make_unique<Assembler>(raw);
-    list.build(box, config.positions, config.radii);
-    assembler->set_pairs(n, list.pairs(), true);
-    assembler->update_geometry(box, config.positions, config.radii);
-    AssemblyParameters p;
-    p.shear_rate = 0.1;
-    p.dt = dt;
-    Eigen::VectorXd previous = Eigen::VectorXd::Zero(6 * n);
-    assembler->assemble(p, config.radii, previous, nullptr);
-  }
-};
 
 Eigen::MatrixXd dense_from_lower(const SymmetricCsc& A) {
   Eigen::MatrixXd M = Eigen::MatrixXd::Zero(A.n, A.n);
@@ -57,7 +26,7 @@ Eigen::MatrixXd dense_from_lower(const SymmetricCsc& A) {
 }  // namespace
 
 TEST_CASE("sparse assembly equals a dense reference assembly", "[assembly]") {
-  System s(0.55, 120, 4.3, 1e-3);
+  testing::AssembledSystem s(0.55, 120, 4.3, 1e-3);
   const int n = 120;
   // Dense reference: self drag plus, for every pair within range, the 12×12 block R + dt k b bᵀ placed
   // by hand; the right-hand side from the same per-pair formulas.
@@ -112,7 +81,7 @@ TEST_CASE("sparse assembly equals a dense reference assembly", "[assembly]") {
 }
 
 TEST_CASE("CHOLMOD solves a φ = 0.6 system to a relative residual below 1e-10", "[assembly][cholmod]") {
-  System s(0.60, 400, 2.0, 1e-2);
+  testing::AssembledSystem s(0.60, 400, 2.0, 1e-2);
   for (auto ordering : {CholmodOptions::Ordering::amd, CholmodOptions::Ordering::metis}) {
     for (bool supernodal : {true, false}) {
       CholmodOptions o;

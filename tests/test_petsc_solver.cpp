@@ -39,38 +39,6 @@ struct PetscFinalizer : Catch::TestEventListenerBase {
   void testRunEnded(const Catch::TestRunStats&) override { petsc_session().reset(); }
 };
 
-// As in test_assembly.cpp: a generated configuration, its neighbour list and the assembled system.
-struct System {
-  Configuration config;
-  LeesEdwardsBox box;
-  std::vector<InteractionPtr> components;
-  std::unique_ptr<Assembler> assembler;
-  NeighbourList list;
-  System(double phi, int n, double offset, double dt)
-      : config(generate_configuration([&] {
-          ConfigurationRequest r;
-          r.count = n;
-          r.volume_fraction = phi;
-          r.seed = 17;
-          return r;
-        }())),
-        box(config.box),
-        components(make_interactions(testing::lubrication_repulsion_scene())),
-        list([this](double ai, double aj) { return interaction_range(components, ai, aj); }, 0.3) {
-    box.set_offset(offset);
-    std::vector<const PairInteraction*> raw;
-    for (auto& c : components) raw.push_back(c.get());
-    assembler = std::make_unique<Assembler>(raw);
-    list.build(box, config.positions, config.radii);
-    assembler->set_pairs(n, list.pairs(), true);
-    assembler->update_geometry(box, config.positions, config.radii);
-    AssemblyParameters p;
-    p.shear_rate = 0.1;
-    p.dt = dt;
-    Eigen::VectorXd previous = Eigen::VectorXd::Zero(6 * n);
-    assembler->assemble(p, config.radii, previous, nullptr);
-  }
-};
 
 PetscSolverOptions petsc(const std::string& pc, double rtol, const std::string& extra = "") {
   PetscSolverOptions o;
@@ -127,7 +95,7 @@ TEST_CASE("every PETSc preconditioner agrees with CHOLMOD within rtol times the 
   ensure_petsc();
   const double rtol = 1e-10;
   for (double phi : {0.45, 0.62}) {
-    System s(phi, 400, 2.0, 1e-2);
+    testing::AssembledSystem s(phi, 400, 2.0, 1e-2);
     const SymmetricCsc& A = s.assembler->matrix();
     const Eigen::VectorXd b = s.assembler->rhs();
     const Eigen::VectorXd reference = cholmod_solution(A, b);
@@ -148,7 +116,7 @@ TEST_CASE("every PETSc preconditioner agrees with CHOLMOD within rtol times the 
 
 TEST_CASE("PETSc recovers a manufactured solution, and a warm start from it needs no iterations", "[petsc]") {
   ensure_petsc();
-  System s(0.62, 400, 2.0, 1e-2);
+  testing::AssembledSystem s(0.62, 400, 2.0, 1e-2);
   const SymmetricCsc& A = s.assembler->matrix();
   std::mt19937_64 rng(5);
   std::normal_distribution<double> g(0.0, 1.0);
@@ -174,7 +142,7 @@ TEST_CASE("PETSc recovers a manufactured solution, and a warm start from it need
 
 TEST_CASE("PETSc rebuilds its matrix only on a pattern change and its preconditioner as asked", "[petsc]") {
   ensure_petsc();
-  System s(0.45, 100, 1.0, 1e-2);
+  testing::AssembledSystem s(0.45, 100, 1.0, 1e-2);
   SymmetricCsc A = s.assembler->matrix();
   const Eigen::VectorXd b = s.assembler->rhs();
   PetscSolverOptions o = petsc("icc", 1e-9);
@@ -215,7 +183,7 @@ TEST_CASE("PETSc describes itself by the types in use, defaults first", "[petsc]
 
 TEST_CASE("PETSc options stay with the solver they were given to", "[petsc]") {
   ensure_petsc();
-  System s(0.55, 100, 2.0, 1e-2);
+  testing::AssembledSystem s(0.55, 100, 2.0, 1e-2);
   const SymmetricCsc& A = s.assembler->matrix();
   const Eigen::VectorXd b = s.assembler->rhs();
   Eigen::VectorXd x = Eigen::VectorXd::Zero(A.n);

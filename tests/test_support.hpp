@@ -8,6 +8,7 @@
 #include <string>
 
 #include "assembly/pair_block.hpp"
+#include "engine/interactions.hpp"
 #include "engine/simulation.hpp"
 #include "geometry/vec.hpp"
 #include "io/scene.hpp"
@@ -67,5 +68,39 @@ inline double explicit_limit(double h, double stiffness) {
   Eigen::GeneralizedSelfAdjointEigenSolver<Matrix12> eig(K, R);
   return 2.0 / eig.eigenvalues().maxCoeff();
 }
+
+// A generated configuration (seed 17) under a Lees–Edwards offset, its neighbour list and the system
+// [R + dt K] V' = b assembled for lubrication + DLVO at γ̂ = 0.1 before the first step.
+struct AssembledSystem {
+  Configuration config;
+  LeesEdwardsBox box;
+  std::vector<InteractionPtr> components;
+  std::unique_ptr<Assembler> assembler;
+  NeighbourList list;
+  AssembledSystem(double phi, int n, double offset, double dt)
+      : config(generate_configuration([&] {
+          ConfigurationRequest r;
+          r.count = n;
+          r.volume_fraction = phi;
+          r.seed = 17;
+          return r;
+        }())),
+        box(config.box),
+        components(make_interactions(lubrication_repulsion_scene())),
+        list([this](double ai, double aj) { return interaction_range(components, ai, aj); }, 0.3) {
+    box.set_offset(offset);
+    std::vector<const PairInteraction*> raw;
+    for (auto& c : components) raw.push_back(c.get());
+    assembler = std::make_unique<Assembler>(raw);
+    list.build(box, config.positions, config.radii);
+    assembler->set_pairs(n, list.pairs(), true);
+    assembler->update_geometry(box, config.positions, config.radii);
+    AssemblyParameters p;
+    p.shear_rate = 0.1;
+    p.dt = dt;
+    const Eigen::VectorXd previous = Eigen::VectorXd::Zero(6 * n);
+    assembler->assemble(p, config.radii, previous, nullptr);
+  }
+};
 
 }  // namespace stribeck::testing
