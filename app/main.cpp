@@ -1,4 +1,5 @@
-// stribeck: command-line entry. Exit codes: 0 success, 1 internal error, 2 bad input, 3 diverged run.
+// stribeck: command-line entry. Exit codes: 0 success, 1 internal error, 2 bad input, 3 diverged run (for scan:
+// some point failed), 128 + signal for an interrupted scan.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "app/friction_table.hpp"
+#include "app/scan.hpp"
 #include "engine/run.hpp"
 #include "io/progress.hpp"
 #include "io/scene_reader.hpp"
@@ -100,6 +102,9 @@ int main(int argc, char** argv) {
   int friction_points = 200;
   friction->add_option("--points", friction_points, "number of λ_c values")->check(CLI::Range(2, 100000));
 
+  stribeck::ScanOptions scan_options;
+  auto* scan = stribeck::add_scan_subcommand(app, scan_options);
+
   SplitArguments arguments = split_arguments(argc, argv);
   try {
     app.parse(static_cast<int>(arguments.ours.size()) - 1, arguments.ours.data());
@@ -111,6 +116,7 @@ int main(int argc, char** argv) {
     stribeck::print_friction_table(std::cout, friction_points);
     return 0;
   }
+  if (scan->parsed()) return stribeck::run_scan(scan_options);
   stribeck::Scene scene;
   try {
     scene = stribeck::read_scene(scene_path, overrides);
@@ -160,7 +166,7 @@ int main(int argc, char** argv) {
         std::cerr << who << "run stopped: " << outcome.message << "\n"
                   << who << "output so far kept in " << outcome.results_file << " and " << outcome.summary_file
                   << "\n";
-      return 3;
+      return outcome.signal ? 128 + outcome.signal : 3;
     }
     if (rank == 0) std::cout << "results: " << outcome.results_file << "\nsummary: " << outcome.summary_file << "\n";
   } catch (const std::exception& e) {

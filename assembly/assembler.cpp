@@ -1,6 +1,7 @@
 #include "assembly/assembler.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace stribeck {
 
@@ -201,6 +202,32 @@ void Assembler::restart_step_keeping_states() {
     const bool sliding = histories_[p].sliding;
     histories_[p] = start_histories_[p];
     histories_[p].sliding = sliding;
+  }
+}
+
+void Assembler::save_histories(ArchiveWriter& out) const {
+  std::vector<Vec3> springs;
+  std::vector<double> states;
+  for (const ContactHistory& h : histories_) {
+    springs.push_back(h.spring);
+    states.push_back(h.in_contact);
+    states.push_back(h.sliding);
+    states.push_back(h.mu);
+  }
+  out.put(springs);
+  out.put(states);
+}
+
+void Assembler::restore_histories(ArchiveReader& in) {
+  const std::vector<Vec3> springs = in.get_vec3s();
+  const std::vector<double> states = in.get_doubles();
+  if (springs.size() != histories_.size() || states.size() != 3 * springs.size())
+    throw std::runtime_error("checkpoint: contact histories do not match the pair list");
+  for (std::size_t p = 0; p < springs.size(); ++p) {
+    histories_[p].spring = springs[p];
+    histories_[p].in_contact = states[3 * p] != 0;
+    histories_[p].sliding = states[3 * p + 1] != 0;
+    histories_[p].mu = states[3 * p + 2];
   }
 }
 

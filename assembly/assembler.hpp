@@ -59,6 +59,8 @@ class Assembler {
   Vector12 end_of_step_force(std::size_t c, std::size_t p, const Eigen::VectorXd& velocity,
                              ForcePart part = ForcePart::all) const;
   const AssemblyParameters& parameters() const { return params_; }
+  void save_histories(ArchiveWriter& out) const;
+  void restore_histories(ArchiveReader& in);
 
  private:
   void build_system(const std::vector<double>& radii, const Eigen::VectorXd* external);

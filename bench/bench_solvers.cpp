@@ -457,10 +457,15 @@ int main(int argc, char** argv) {
       reference_residual = std::max(reference_residual, relative_residual(s.A, s.b.data(), s.reference.data()));
       nnz = std::max(nnz, s.A.values.size());
     }
+    // How far a warm start begins from the answer: |x_k - x_{k-1}| / |x_k| between consecutive solutions.
+    std::vector<double> change{relative_error(c.before, c.systems[0].reference)};
+    for (std::size_t k = 1; k < c.systems.size(); ++k)
+      change.push_back(relative_error(c.systems[k - 1].reference, c.systems[k].reference));
     std::printf("\nN = %d (box %.4g, %d unknowns, %zu stored nonzeros, %d sparsity pattern%s in %zu systems); "
-                "capture %.1f s; reference (CHOLMOD supernodal METIS) residual <= %.1e\n",
+                "capture %.1f s; reference (CHOLMOD supernodal METIS) residual <= %.1e; warm start from the previous"
+                " solution is off by %.2g (median relative difference)\n",
                 c.particles, c.box, 6 * c.particles, nnz, c.patterns, c.patterns == 1 ? "" : "s", c.systems.size(),
-                c.seconds, reference_residual);
+                c.seconds, reference_residual, median(change));
 #ifdef STRIBECK_HAVE_PETSC
     if (o.petsc) print_condition(c, o.max_it);
 #endif

@@ -75,6 +75,7 @@ std::map<std::string, double> ObservableRecorder::close_interval(const Simulatio
   for (auto& [name, sum] : solver_sums_) out[name] = sum / steps_in_interval_;
   solver_sums_.clear();
   out["solver/max_relative_residual"] = interval_residual_;
+  out["lees_edwards_offset"] = sim.box().offset();
   last_histograms_.clear();
   for (auto& [name, sum] : histogram_sums_) {
     std::vector<double> mean = sum;
@@ -84,12 +85,53 @@ std::map<std::string, double> ObservableRecorder::close_interval(const Simulatio
   histogram_sums_.clear();
   histogram_history_.push_back(last_histograms_);
   strains_.push_back(sim.strain());
+  steps_.push_back(double(sim.steps()));
+  times_.push_back(sim.time());
   for (const auto& [name, v] : out) series_[name].push_back(v);
   sums_.clear();
   weight_ = 0;
   steps_in_interval_ = 0;
   interval_residual_ = 0;
   return out;
+}
+
+void ObservableRecorder::save(ArchiveWriter& out) const {
+  out.put(sums_);
+  out.put(solver_sums_);
+  out.put(histogram_sums_);
+  out.put(last_histograms_);
+  out.put(std::int64_t(histogram_history_.size()));
+  for (const auto& h : histogram_history_) out.put(h);
+  out.put(weight_);
+  out.put(std::int64_t(steps_in_interval_));
+  out.put(interval_residual_);
+  out.put(strains_);
+  out.put(steps_);
+  out.put(times_);
+  out.put(series_);
+  for (long v : {fixed_point_passes_, fallbacks_, steps_with_passes_, step_retries_, newton_iterations_, steps_with_newton_})
+    out.put(std::int64_t(v));
+  out.put(max_residual_);
+}
+
+void ObservableRecorder::restore(ArchiveReader& in) {
+  sums_ = in.get_map();
+  solver_sums_ = in.get_map();
+  histogram_sums_ = in.get_vector_map();
+  last_histograms_ = in.get_vector_map();
+  histogram_history_.resize(static_cast<std::size_t>(in.get_int()));
+  for (auto& h : histogram_history_) h = in.get_vector_map();
+  weight_ = in.get_double();
+  steps_in_interval_ = in.get_int();
+  interval_residual_ = in.get_double();
+  strains_ = in.get_doubles();
+  steps_ = in.get_doubles();
+  times_ = in.get_doubles();
+  series_ = in.get_vector_map();
+  for (long* v : {&fixed_point_passes_, &fallbacks_, &steps_with_passes_, &step_retries_, &newton_iterations_,
+                  &steps_with_newton_})
+    *v = in.get_int();
+  max_residual_ = in.get_double();
 }
 
 std::map<std::string, std::vector<double>> ObservableRecorder::steady_histograms(double from) const {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/simulation.hpp"
+#include "io/binary_archive.hpp"
 
 namespace stribeck {
 
@@ -25,7 +26,14 @@ class ObservableRecorder {
 
   // The history of closed intervals, for the steady-state averages of summary.json.
   const std::vector<double>& sample_strains() const { return strains_; }
+  const std::vector<double>& sample_steps() const { return steps_; }
+  const std::vector<double>& sample_times() const { return times_; }
+  const std::vector<std::map<std::string, std::vector<double>>>& histogram_history() const {
+    return histogram_history_;
+  }
   const std::map<std::string, std::vector<double>>& series() const { return series_; }
+  void save(ArchiveWriter& out) const;
+  void restore(ArchiveReader& in);
   long fixed_point_passes() const { return fixed_point_passes_; }
   long steps_with_passes() const { return steps_with_passes_; }
   long step_retries() const { return step_retries_; }
@@ -44,7 +52,7 @@ class ObservableRecorder {
   double weight_ = 0;
   long steps_in_interval_ = 0;
   double interval_residual_ = 0;
-  std::vector<double> strains_;
+  std::vector<double> strains_, steps_, times_;
   std::map<std::string, std::vector<double>> series_;
   long fixed_point_passes_ = 0;
   long steps_with_passes_ = 0;

@@ -1,6 +1,8 @@
 #include "engine/run.hpp"
 
 #include <chrono>
+#include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -11,9 +13,12 @@
 #include "engine/microstructure.hpp"
 #include "engine/observables.hpp"
 #include "engine/simulation.hpp"
+#include "io/binary_archive.hpp"
+#include "io/h5md_reader.hpp"
 #include "io/h5md_writer.hpp"
 #include "io/json_file.hpp"
 #include "io/progress.hpp"
+#include "io/xdmf_writer.hpp"
 #ifdef STRIBECK_HAVE_PETSC
 #include "solver/petsc_session.hpp"
 #endif
@@ -45,7 +50,8 @@ void ensure_directory(const std::string& dir) {
 nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const ObservableRecorder& rec,
                             const RunOutcome& outcome, double wall_seconds) {
   nlohmann::json j;
-  j["status"] = outcome.completed ? "completed" : "diverged";
+  j["status"] = outcome.completed ? "completed" : outcome.signal ? "interrupted" : "diverged";
+  j["resumed_from_checkpoint"] = outcome.resumed;
   if (!outcome.completed) j["message"] = outcome.message;
   j["N"] = sim.positions().size();
   double solid = 0;
@@ -100,6 +106,16 @@ nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const Obs
   return j;
 }
 
+bool completed_summary(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return false;
+  try {
+    return nlohmann::json::parse(in).value("status", "") == "completed";
+  } catch (const std::exception&) {
+    return false;  // unreadable: not a finished result worth protecting
+  }
+}
+
 // Under mpirun every rank runs the same replicated simulation (DESIGN §7); one of them writes.
 bool writes_output() {
 #ifdef STRIBECK_HAVE_PETSC
@@ -114,27 +130,92 @@ void write_sample(H5mdWriter& out, const Simulation& sim, const ObservableRecord
   for (const auto& [name, v] : values) out.append_observable(name, sim.steps(), sim.time(), sim.strain(), v);
   for (const auto& [name, v] : rec.interval_histograms())
     out.append_observable(name, sim.steps(), sim.time(), sim.strain(), v);
-  out.append_observable("lees_edwards_offset", sim.steps(), sim.time(), sim.strain(), sim.box().offset());
   out.flush();
 }
+
+// After a restart the results file is written anew: every sample the restored recorder holds, and the
+// snapshots the old file had up to the checkpoint, so the file equals that of an uninterrupted run.
+void replay_samples(H5mdWriter& out, const ObservableRecorder& rec) {
+  const auto& strains = rec.sample_strains();
+  for (std::size_t k = 0; k < strains.size(); ++k) {
+    const long step = static_cast<long>(rec.sample_steps()[k]);
+    const double time = rec.sample_times()[k];
+    for (const auto& [name, values] : rec.series()) out.append_observable(name, step, time, strains[k], values[k]);
+    for (const auto& [name, values] : rec.histogram_history()[k])
+      out.append_observable(name, step, time, strains[k], values);
+  }
+  out.flush();
+}
+
+// Run-loop state that a checkpoint carries besides the simulation and the recorder.
+struct Schedule {
+  double next_sample = 0, next_snapshot = 0, next_checkpoint = 0;
+  std::int64_t snapshots = 1;  // frames in the results file, the initial one included
+};
+
+const char* kCheckpointName = "/checkpoint.bin";
+
+void write_checkpoint(const Scene& scene, const Simulation& sim, const ObservableRecorder& rec, const Schedule& s) {
+  ArchiveWriter out(scene.output.directory + kCheckpointName);
+  out.put(scene.resolved_toml);
+  sim.save(out);
+  rec.save(out);
+  out.put(s.next_sample);
+  out.put(s.next_snapshot);
+  out.put(s.next_checkpoint);
+  out.put(s.snapshots);
+  out.commit();
+}
+
+// True when a checkpoint of this very scene was found and restored.
+bool restore_checkpoint(const Scene& scene, Simulation& sim, ObservableRecorder& rec, Schedule& s) {
+  const std::string path = scene.output.directory + kCheckpointName;
+  if (!std::filesystem::exists(path)) return false;
+  ArchiveReader in(path);
+  if (in.get_string() != scene.resolved_toml)
+    throw std::runtime_error("output.directory = '" + scene.output.directory +
+                             "' holds a checkpoint of a different scene; remove it or choose another directory");
+  sim.restore(in);
+  rec.restore(in);
+  s.next_sample = in.get_double();
+  s.next_snapshot = in.get_double();
+  s.next_checkpoint = in.get_double();
+  s.snapshots = in.get_int();
+  return true;
+}
+
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void request_stop(int sig) { g_signal = sig; }
 }  // namespace
 
 RunOutcome run_scene(const Scene& scene, bool show_progress) {
   const auto wall0 = std::chrono::steady_clock::now();
   RunOutcome outcome;
   const bool writer = writes_output();
+  outcome.results_file = scene.output.directory + "/results.h5";
+  outcome.summary_file = scene.output.directory + "/summary.json";
   if (writer) {
     ensure_directory(scene.output.directory);
-    std::ofstream resolved(scene.output.directory + "/scene.toml");
-    resolved << scene.resolved_toml;
+    if (completed_summary(outcome.summary_file))
+      throw std::runtime_error("output.directory = '" + scene.output.directory +
+                               "' already holds a completed run; remove it or choose another directory");
   }
   const Configuration config = initial_configuration(scene);
   Simulation sim(scene, config);
+  ObservableRecorder rec(scene.contact ? scene.contact->asperity_height : 0.01);
+  Schedule schedule{scene.output.sample_every, scene.output.snapshot_every, scene.output.checkpoint_every, 1};
+  const bool resumed = restore_checkpoint(scene, sim, rec, schedule);
+  outcome.resumed = resumed;
 
-  outcome.results_file = scene.output.directory + "/results.h5";
-  outcome.summary_file = scene.output.directory + "/summary.json";
   std::optional<H5mdWriter> out;
   if (writer) {
+    std::ofstream(scene.output.directory + "/scene.toml") << scene.resolved_toml;
+    std::vector<PositionFrame> frames;
+    const std::string previous = outcome.results_file + ".before-restart";
+    if (resumed && std::filesystem::exists(outcome.results_file)) {
+      std::filesystem::rename(outcome.results_file, previous);
+      frames = read_position_frames(previous, static_cast<std::size_t>(schedule.snapshots));
+    }
     out.emplace(outcome.results_file, kVersion);
     double solid = 0;
     for (double a : config.radii) solid += 4.0 / 3.0 * 3.14159265358979323846 * a * a * a;
@@ -143,47 +224,81 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
                                                 {"shear_rate", scene.flow.shear_rate}});
     out->write_box(config.box);
     out->write_radius(config.radii);
-    out->append_positions(0, 0, 0, sim.positions());
+    if (frames.empty()) frames.push_back({0, 0, 0, config.positions});
+    for (const PositionFrame& f : frames) out->append_positions(f.step, f.time, f.strain, f.x);
+    schedule.snapshots = static_cast<std::int64_t>(frames.size());
     out->write_attribute("/parameters", "solver", sim.solver_description());
-    out->flush();
     out->append_observable("histogram_bins/gap_lambda_c", 0, 0, 0, kGapHistogram.centres());
     out->append_observable("histogram_bins/mu", 0, 0, 0, kMuHistogram.centres());
+    replay_samples(*out, rec);
+    std::error_code ignored;
+    std::filesystem::remove(previous, ignored);
   }
 
-  ObservableRecorder rec(scene.contact ? scene.contact->asperity_height : 0.01);
   Progress progress(scene.output.directory, scene.flow.strain, show_progress && writer);
-  double next_sample = scene.output.sample_every;
-  double next_snapshot = scene.output.snapshot_every;
   auto sample = [&] {
     const auto values = rec.close_interval(sim);  // on every rank: the recorders must stay identical
     if (out) write_sample(*out, sim, rec, values);
   };
+  auto checkpoint = [&] {
+    if (writer) write_checkpoint(scene, sim, rec, schedule);
+  };
+  g_signal = 0;
+  auto old_int = std::signal(SIGINT, request_stop);
+  auto old_term = std::signal(SIGTERM, request_stop);
   try {
     while (sim.strain() < scene.flow.strain) {
+      if (g_signal) {
+        outcome.signal = g_signal;
+        outcome.message = std::string("stopped by ") + (g_signal == SIGINT ? "SIGINT" : "SIGTERM") + " at strain " +
+                          std::to_string(sim.strain()) + "; rerun the same command to resume from the checkpoint";
+        checkpoint();
+        break;
+      }
       if (sim.steps() >= scene.time.max_steps)
         throw DivergenceError("time.max_steps = " + std::to_string(scene.time.max_steps) + " reached at strain " +
                               std::to_string(sim.strain()));
       const StepReport report = sim.step();
       rec.add_step(sim, report);
-      if (sim.strain() >= next_sample) {
+      if (sim.strain() >= schedule.next_sample) {
         sample();
-        next_sample += scene.output.sample_every;
+        schedule.next_sample += scene.output.sample_every;
       }
-      if (sim.strain() >= next_snapshot) {
+      if (sim.strain() >= schedule.next_snapshot) {
         if (out) out->append_positions(sim.steps(), sim.time(), sim.strain(), sim.positions());
-        next_snapshot += scene.output.snapshot_every;
+        ++schedule.snapshots;
+        schedule.next_snapshot += scene.output.snapshot_every;
+      }
+      if (sim.strain() >= schedule.next_checkpoint) {
+        schedule.next_checkpoint += scene.output.checkpoint_every;
+        checkpoint();
       }
       progress.update(sim.strain());
     }
-    if (!rec.empty()) sample();
-    outcome.completed = true;
+    if (!outcome.signal) {
+      if (!rec.empty()) sample();
+      outcome.completed = true;
+    }
   } catch (const std::exception& e) {
-    // Keep what the good steps measured; the failed step itself never reached the recorder.
+    // Keep what the good steps measured; the failed step itself never reached the recorder. The last
+    // checkpoint stays, from before the failure.
     outcome.message = e.what();
     if (!rec.empty()) sample();
   }
+  std::signal(SIGINT, old_int);
+  std::signal(SIGTERM, old_term);
   progress.finish();
   if (out) out->flush();
+  // ParaView's view of the snapshots, before summary.json so that a completed run always has one. A failure
+  // costs only the view, not the run.
+  if (writer) {
+    out.reset();  // closed, so that the XDMF describes the finished file
+    try {
+      write_particles_xdmf(outcome.results_file, scene.output.directory + "/results.xdmf");
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "stribeck: warning: %s\n", e.what());
+    }
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (writer) write_json_file(outcome.summary_file, summary_json(scene, sim, rec, outcome, wall));
   return outcome;

@@ -9,6 +9,8 @@ namespace stribeck {
 
 struct RunOutcome {
   bool completed = false;
+  bool resumed = false;     // continued from output.directory/checkpoint.bin
+  int signal = 0;           // SIGINT or SIGTERM that stopped the run (after writing a checkpoint)
   std::string message;      // diagnostic when not completed
   std::string results_file;
   std::string summary_file;

@@ -205,6 +205,36 @@ StepReport Simulation::step() {
   return report;
 }
 
+void Simulation::save(ArchiveWriter& out) const {
+  out.put(box_.offset());
+  out.put(x_);
+  out.put(a_);
+  out.put(velocity_);
+  out.put(strain_);
+  out.put(time_);
+  out.put(shear_rate_);
+  out.put(std::int64_t(step_));
+  out.put(std::int64_t(analyses_));
+  neighbours_->save(out);
+  assembler_->save_histories(out);
+}
+
+void Simulation::restore(ArchiveReader& in) {
+  box_.set_offset(in.get_double());
+  x_ = in.get_vec3s();
+  const std::vector<double> radii = in.get_doubles();
+  if (radii != a_) throw std::runtime_error("checkpoint: the particles differ from the scene's configuration");
+  velocity_ = in.get_vector();
+  strain_ = in.get_double();
+  time_ = in.get_double();
+  shear_rate_ = in.get_double();
+  step_ = in.get_int();
+  analyses_ = in.get_int();
+  neighbours_->restore(in);
+  assembler_->set_pairs(static_cast<int>(x_.size()), neighbours_->pairs(), true);
+  assembler_->restore_histories(in);
+}
+
 void Simulation::move(double dt) {
   std::vector<Vec3> nonaffine(x_.size());
   for (std::size_t i = 0; i < x_.size(); ++i) {

@@ -67,6 +67,11 @@ class Simulation {
   std::string solver_description() const { return solver_->describe(); }
   long analyses() const { return analyses_; }
 
+  // Everything the next step depends on, bitwise (issue 5): positions, velocities, strain and offset,
+  // the pair list with its skin bookkeeping, and the contact springs.
+  void save(ArchiveWriter& out) const;
+  void restore(ArchiveReader& in);
+
   // For tests and drivers: extra force on each particle (e.g. a load), and a flow with γ̇ = 0.
   // Generalised load (F_i, T_i) per particle, 6N long.
   void set_external_load(Eigen::VectorXd load) { external_ = std::move(load); }

@@ -109,4 +109,31 @@ bool NeighbourList::needs_rebuild() const {
   return 2 * std::sqrt(dmax2) + strain_since_build_ * max_cutoff_ > skin_;
 }
 
+void NeighbourList::save(ArchiveWriter& out) const {
+  std::vector<double> flat;
+  flat.reserve(2 * pairs_.size());
+  for (const IndexPair& p : pairs_) {
+    flat.push_back(p.i);
+    flat.push_back(p.j);
+  }
+  out.put(flat);
+  out.put(displacement_);
+  out.put(strain_since_build_);
+  out.put(std::int64_t(builds_));
+  out.put(built_);
+  out.put(max_cutoff_);
+}
+
+void NeighbourList::restore(ArchiveReader& in) {
+  const std::vector<double> flat = in.get_doubles();
+  pairs_.resize(flat.size() / 2);
+  for (std::size_t k = 0; k < pairs_.size(); ++k)
+    pairs_[k] = {static_cast<int>(flat[2 * k]), static_cast<int>(flat[2 * k + 1])};
+  displacement_ = in.get_vec3s();
+  strain_since_build_ = in.get_double();
+  builds_ = in.get_int();
+  built_ = in.get_bool();
+  max_cutoff_ = in.get_double();
+}
+
 }  // namespace stribeck

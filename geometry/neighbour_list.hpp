@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "geometry/lees_edwards_box.hpp"
+#include "io/binary_archive.hpp"
 
 namespace stribeck {
 
@@ -30,6 +31,8 @@ class NeighbourList {
   bool needs_rebuild() const;
   long builds() const { return builds_; }
   double max_cutoff() const { return max_cutoff_; }
+  void save(ArchiveWriter& out) const;
+  void restore(ArchiveReader& in);
 
  private:
   void brute_force(const LeesEdwardsBox& box, const std::vector<Vec3>& x, const std::vector<double>& a,

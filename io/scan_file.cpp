@@ -81,7 +81,14 @@ std::string toml_text(const Value& v) {
       for (const Value& x : v.as_array()) out += (out.size() > 1 ? ", " : "") + toml_text(x);
       return out + "]";
     }
-    default: {  // tables and dates are rejected; shown as TOML wrote them
+    case toml::value_t::table: {  // rejected, but shown as written
+      std::map<std::string, const Value*> sorted;
+      for (const auto& [k, x] : v.as_table()) sorted[k] = &x;
+      std::string out = "{";
+      for (const auto& [k, x] : sorted) out += (out.size() > 1 ? ", " : " ") + k + " = " + toml_text(*x);
+      return out + (sorted.empty() ? "}" : " }");
+    }
+    default: {  // dates and times are rejected; shown as TOML wrote them
       std::string s = toml::format(v);
       while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
       return s;

@@ -106,6 +106,7 @@ struct OutputSection {
   std::string directory = "runs/default";
   double sample_every = 0.01;    // strain between observable samples
   double snapshot_every = 0.5;   // strain between particle snapshots
+  double checkpoint_every = 0.25;  // strain between checkpoints (also written at the end and on SIGINT/SIGTERM)
 };
 
 struct StressSection {

@@ -653,6 +653,7 @@ Schema<OutputSection> output_schema() {
       text("directory", &O::directory, true),
       real("sample_every", &O::sample_every, above(0)),
       real("snapshot_every", &O::snapshot_every, above(0)),
+      real("checkpoint_every", &O::checkpoint_every, above(0)),
   };
   return s;
 }

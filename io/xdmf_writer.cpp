@@ -124,24 +124,34 @@ void write_particles_xdmf(const std::string& h5_path, const std::string& xdmf_pa
       (h5.parent_path() == xdmf.parent_path() ? h5.filename() : fs::absolute(h5)).string());
   const std::string N = std::to_string(n), F = std::to_string(frames);
 
+  if (frames == 0) throw std::runtime_error("XDMF for " + h5_path + ": no position frames to describe");
+
+  // XDMF 3 as VTK's Xdmf3 readers take it, ParaView's default for .xdmf: they skip arrays behind an
+  // ItemType="HyperSlab" item (their type is unknown before reading), so each frame selects its slab in the
+  // heavy-data path itself (file:dataset|start:stride:count:dataspace), and they make cells of a Polyvertex
+  // only from explicit connectivity. The connectivity is written once and included by later frames.
   std::ostringstream x;
   x << "<?xml version=\"1.0\" ?>\n"
-    << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
-    << "<!-- Particle snapshots of " << href << ", written by stribeck. Glyph with Sphere, Scale Array radius,\n"
-    << "     Scale Factor 1, to see the particles at their size. -->\n"
-    << "<Xdmf Version=\"2.0\">\n"
+    << "<!-- Particle snapshots of " << href << ", written by stribeck, for ParaView's Xdmf3 readers. Glyph them\n"
+    << "     with Sphere, Scale Array radius and Scale Factor 1 to see the particles at their size. -->\n"
+    << "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n"
     << "  <Domain>\n"
     << "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (hsize_t f = 0; f < frames; ++f) {
     x << "      <Grid Name=\"frame " << f << "\" GridType=\"Uniform\">\n"
-      << "        <Time Value=\"" << number(times[f]) << "\"/>\n"
-      << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << N << "\" NodesPerElement=\"1\"/>\n"
-      << "        <Geometry GeometryType=\"XYZ\">\n"
-      << "          <DataItem ItemType=\"HyperSlab\" Type=\"HyperSlab\" Dimensions=\"1 " << N << " 3\">\n"
-      << "            <DataItem Dimensions=\"3 3\" Format=\"XML\">" << f << " 0 0 1 1 1 1 " << N << " 3</DataItem>\n"
-      << "            <DataItem Dimensions=\"" << F << " " << N << " 3\" NumberType=\"Float\" Precision=\"8\" "
-      << "Format=\"HDF\">" << href << ":" << kPositions << "</DataItem>\n"
-      << "          </DataItem>\n"
+      << "        <Time Value=\"" << number(times[f]) << "\"/>\n";
+    if (f == 0) {
+      x << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << N << "\" NodesPerElement=\"1\">\n"
+        << "          <DataItem Dimensions=\"" << N << "\" NumberType=\"Int\" Format=\"XML\">";
+      for (hsize_t i = 0; i < n; ++i) x << (i ? " " : "") << i;
+      x << "</DataItem>\n"
+        << "        </Topology>\n";
+    } else {
+      x << "        <xi:include xpointer=\"element(/1/1/1/1/2)\"/>\n";  // frame 0's Topology
+    }
+    x << "        <Geometry GeometryType=\"XYZ\">\n"
+      << "          <DataItem Dimensions=\"" << N << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << href
+      << ":" << kPositions << "|" << f << " 0 0:1 1 1:1 " << N << " 3:" << F << " " << N << " 3</DataItem>\n"
       << "        </Geometry>\n"
       << "        <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n"
       << "          <DataItem Dimensions=\"" << N << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << href

@@ -1,7 +1,8 @@
 // An XDMF description of a results file, so that ParaView opens the particle snapshots of results.h5 without
 // a plugin: a temporal collection of Polyvertex grids, one per position frame, with the radius as a point
-// attribute. The XML only points into the HDF5 file (hyperslabs of /particles/all/position/value), so it is
-// small and is written once, after the run, from what the file actually holds.
+// attribute. The XML only points into the HDF5 file (one slab of /particles/all/position/value per frame), so
+// it is small and is written once, after the run, from what the file actually holds. It is written for VTK's
+// Xdmf3 readers (ParaView's default for .xdmf); the legacy "XDMF Reader" does not take its slab syntax.
 #pragma once
 
 #include <string>

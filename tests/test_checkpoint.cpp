@@ -1,0 +1,136 @@
+// Checkpoint and restart (issue 5): a run killed with SIGKILL at a random moment and started again gives
+// bitwise the results of an uninterrupted run (CHOLMOD); SIGTERM stops cleanly with a checkpoint.
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <thread>
+
+#include "io/h5md_reader.hpp"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kScene = std::string(STRIBECK_SOURCE_DIR) + "/tests/data/restart_scene.toml";
+
+pid_t start_run(const std::string& dir) {
+  const std::string set = "output.directory=" + dir;
+  std::vector<std::string> args = {STRIBECK_BINARY, "run", kScene, "--no-progress", "--set", set};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, (dir + ".log").c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, STRIBECK_BINARY, &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  REQUIRE(rc == 0);
+  return pid;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+nlohmann::json summary(const std::string& dir) {
+  std::ifstream in(dir + "/summary.json");
+  return nlohmann::json::parse(in);
+}
+
+void wait_for_checkpoint(const std::string& dir) {
+  for (int k = 0; k < 6000 && !fs::exists(dir + "/checkpoint.bin"); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  REQUIRE(fs::exists(dir + "/checkpoint.bin"));
+}
+
+// Everything physical must agree to the bit: averages, histograms, step counts and every snapshot.
+void require_same_results(const std::string& a, const std::string& b) {
+  nlohmann::json sa = summary(a), sb = summary(b);
+  REQUIRE(sa["status"] == "completed");
+  REQUIRE(sb["status"] == "completed");
+  CHECK(sb["resumed_from_checkpoint"] == true);
+  // Wall-clock figures are the one thing a restart may change.
+  sa["averages"].erase("solver/seconds_per_step");
+  sb["averages"].erase("solver/seconds_per_step");
+  for (const char* key : {"averages", "steady_histograms", "steps", "strain", "neighbour_rebuilds",
+                          "fixed_point_passes", "step_retries", "max_relative_residual"})
+    CHECK(sa[key] == sb[key]);
+  const auto fa = stribeck::read_position_frames(a + "/results.h5", 1000);
+  const auto fb = stribeck::read_position_frames(b + "/results.h5", 1000);
+  REQUIRE(fa.size() == fb.size());
+  REQUIRE(fa.size() >= 5);
+  for (std::size_t f = 0; f < fa.size(); ++f) {
+    CHECK(fa[f].step == fb[f].step);
+    bool same = fa[f].x.size() == fb[f].x.size();
+    for (std::size_t i = 0; same && i < fa[f].x.size(); ++i) same = (fa[f].x[i].array() == fb[f].x[i].array()).all();
+    CHECK(same);
+  }
+}
+
+std::string fresh_directory(const std::string& name) {
+  const std::string dir = (fs::temp_directory_path() / ("stribeck-test-" + std::to_string(getpid()) + "-" + name)).string();
+  fs::remove_all(dir);
+  fs::remove(dir + ".log");
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("SIGKILL at a random moment, then a restart, reproduces the uninterrupted run bitwise", "[checkpoint]") {
+  const std::string reference = fresh_directory("reference"), killed = fresh_directory("killed");
+  REQUIRE(wait_exit(start_run(reference)) == 0);
+
+  std::mt19937 rng(static_cast<unsigned>(std::chrono::steady_clock::now().time_since_epoch().count()));
+  int delay_ms = std::uniform_int_distribution<int>(0, 300)(rng);
+  // The kill must land before the run ends; a run that outpaced it is redone with a shorter delay.
+  for (int attempt = 0; attempt < 4; ++attempt, delay_ms /= 3) {
+    fs::remove_all(killed);
+    const pid_t pid = start_run(killed);
+    wait_for_checkpoint(killed);
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    kill(pid, SIGKILL);
+    wait_exit(pid);
+    if (!fs::exists(killed + "/summary.json")) break;
+  }
+  INFO("killed " << delay_ms << " ms after the first checkpoint");
+  REQUIRE_FALSE(fs::exists(killed + "/summary.json"));
+  REQUIRE(wait_exit(start_run(killed)) == 0);
+  require_same_results(reference, killed);
+  // A completed run is never overwritten: a third start refuses.
+  CHECK(wait_exit(start_run(killed)) == 2);
+  fs::remove_all(reference);
+  fs::remove_all(killed);
+}
+
+TEST_CASE("SIGTERM stops a run cleanly with a checkpoint; rerunning finishes it", "[checkpoint]") {
+  const std::string reference = fresh_directory("reference-term"), stopped = fresh_directory("term");
+  REQUIRE(wait_exit(start_run(reference)) == 0);
+  const pid_t pid = start_run(stopped);
+  wait_for_checkpoint(stopped);
+  kill(pid, SIGTERM);
+  const int code = wait_exit(pid);
+  if (code == 0) {
+    WARN("the run finished before SIGTERM arrived; nothing to check");
+    return;
+  }
+  CHECK(code == 128 + SIGTERM);
+  CHECK(summary(stopped)["status"] == "interrupted");
+  REQUIRE(wait_exit(start_run(stopped)) == 0);
+  require_same_results(reference, stopped);
+  fs::remove_all(reference);
+  fs::remove_all(stopped);
+}

@@ -1,0 +1,385 @@
+// `stribeck scan` end to end (tiny points through the real binary: scheduling, skipping, recomputing, failures,
+// signals), the scan-file rules (fixtures in tests/data/scans/, each naming its expected message in its
+// first lines) and the XDMF description of a results file.
+#include <catch2/catch.hpp>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "io/h5md_writer.hpp"
+#include "io/scan_file.hpp"
+#include "io/xdmf_writer.hpp"
+
+namespace fs = std::filesystem;
+using namespace stribeck;
+using Catch::Matchers::Contains;
+
+namespace {
+
+const std::string kBinary = STRIBECK_BINARY;
+const std::string kScans = std::string(STRIBECK_SOURCE_DIR) + "/tests/data/scans";
+
+// N = 40 at φ = 0.3, 0.02 strain units: a point takes a fraction of a second.
+const char* kTinyScene = R"([particles]
+count = 40
+volume_fraction = 0.3
+[flow]
+shear_rate = 0.1
+strain = 0.02
+steady_from = 0.0
+[output]
+sample_every = 0.005
+snapshot_every = 0.01
+[lubrication]
+[repulsion]
+)";
+
+struct TempDir {
+  fs::path path;
+  explicit TempDir(const std::string& name)
+      : path(fs::temp_directory_path() / ("stribeck_test_scan_" + name + "_" + std::to_string(getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+void write_file(const fs::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+}
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct Outcome {
+  int code;
+  std::string output;  // stdout and stderr
+};
+
+Outcome scan(const fs::path& file, const std::string& args = "") {
+  const fs::path log = file.parent_path() / "scan.log";
+  const std::string cmd = "'" + kBinary + "' scan '" + file.string() + "' " + args + " > '" + log.string() + "' 2>&1";
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file(log)};
+}
+
+std::string status_of(const fs::path& point) {
+  std::ifstream in(point / "summary.json");
+  if (!in) return "(no summary.json)";
+  return nlohmann::json::parse(in).value("status", "");
+}
+
+std::vector<std::map<std::string, std::string>> read_csv(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, std::string>> rows;
+  auto cells = [](const std::string& l) {  // our tables quote only messages, which come last
+    std::vector<std::string> out;
+    std::stringstream s(l);
+    std::string cell;
+    while (std::getline(s, cell, ',')) out.push_back(cell);
+    if (!l.empty() && l.back() == ',') out.push_back("");
+    return out;
+  };
+  if (std::getline(in, line)) header = cells(line);
+  while (std::getline(in, line)) {
+    const auto c = cells(line);
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < header.size() && i < c.size(); ++i) row[header[i]] = c[i];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+using Times = std::map<std::string, fs::file_time_type>;
+Times summary_times(const fs::path& output) {
+  Times t;
+  for (const auto& e : fs::directory_iterator(output))
+    if (fs::exists(e.path() / "summary.json")) t[e.path().filename().string()] = fs::last_write_time(e.path() / "summary.json");
+  return t;
+}
+
+// Scan files with a tiny base scene beside them.
+fs::path make_scan(const fs::path& dir, const std::string& body) {
+  write_file(dir / "tiny.toml", kTinyScene);
+  write_file(dir / "scan.toml", "base = \"tiny.toml\"\noutput = \"" + (dir / "out").string() + "\"\n" + body);
+  return dir / "scan.toml";
+}
+
+std::vector<std::string> expectations(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> out;
+  const std::string tag = "# expect: ";
+  for (std::string line; std::getline(in, line) && line.rfind(tag, 0) == 0;) out.push_back(line.substr(tag.size()));
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("a scan of four points runs them all, a rerun runs none, a lost point alone is recomputed", "[scan]") {
+  TempDir tmp("four");
+  const fs::path file = make_scan(tmp.path, R"(jobs = 2
+[grid]
+"flow.shear_rate" = [0.1, 1.0]
+[zip]
+"particles.seed" = [1, 2]
+)");
+  const fs::path out = tmp.path / "out";
+  const std::vector<std::string> names{"shear_rate=0.1__seed=1", "shear_rate=0.1__seed=2", "shear_rate=1__seed=1",
+                                       "shear_rate=1__seed=2"};
+
+  Outcome first = scan(file);
+  INFO(first.output);
+  REQUIRE(first.code == 0);
+  CHECK_THAT(first.output, Contains("4 points, 4 run now, 0 already completed, 0 failed"));
+  for (const auto& n : names) {
+    CHECK(status_of(out / n) == "completed");
+    CHECK(fs::exists(out / n / "log.txt"));
+    CHECK_THAT(read_file(out / n / "results.xdmf"), Contains("NumberOfElements=\"40\""));
+  }
+  const auto rows = read_csv(out / "scan.csv");
+  REQUIRE(rows.size() == 4);
+  std::set<std::string> seen;
+  for (const auto& r : rows) {
+    CHECK(r.at("status") == "completed");
+    CHECK(std::stod(r.at("eta_r/total/mean")) > 1.0);
+    CHECK(std::stol(r.at("steps")) > 0);
+    seen.insert(r.at("point") + "|" + r.at("flow.shear_rate") + "|" + r.at("particles.seed"));
+  }
+  CHECK(seen == std::set<std::string>{"shear_rate=0.1__seed=1|0.1|1", "shear_rate=0.1__seed=2|0.1|2",
+                                      "shear_rate=1__seed=1|1|1", "shear_rate=1__seed=2|1|2"});
+  CHECK(fs::exists(out / "scan.h5"));
+  const Times before = summary_times(out);
+  REQUIRE(before.size() == 4);
+
+  Outcome again = scan(file);
+  INFO(again.output);
+  CHECK(again.code == 0);
+  CHECK_THAT(again.output, Contains("4 points, 0 run now, 4 already completed"));
+  CHECK(summary_times(out) == before);
+
+  fs::remove(out / names[2] / "summary.json");
+  Outcome third = scan(file, "--jobs 1");
+  INFO(third.output);
+  CHECK(third.code == 0);
+  CHECK_THAT(third.output, Contains("4 points, 1 run now, 3 already completed"));
+  const Times after = summary_times(out);
+  REQUIRE(after.size() == 4);
+  for (const auto& n : names) {
+    INFO(n);
+    CHECK((after.at(n) == before.at(n)) == (n != names[2]));
+  }
+
+  // A finished point is never overwritten by a scan that now asks for something else.
+  write_file(file, read_file(file) + "[set]\n\"flow.strain\" = 0.03\n");
+  Outcome changed = scan(file);
+  INFO(changed.output);
+  CHECK(changed.code == 2);
+  CHECK_THAT(changed.output, Contains("completed with a different scene") && Contains("flow.strain = 0.02 there, 0.03 now"));
+  CHECK(summary_times(out) == after);
+}
+
+TEST_CASE("a failing point is reported and the others still run", "[scan]") {
+  TempDir tmp("failing");
+  const fs::path file = make_scan(tmp.path, R"(jobs = 2
+[grid]
+"time.max_steps" = [3, 100000]
+)");
+  Outcome o = scan(file);
+  INFO(o.output);
+  CHECK(o.code == 3);
+  CHECK_THAT(o.output, Contains("point max_steps=3 diverged: time.max_steps = 3 reached"));
+  CHECK_THAT(o.output, Contains("2 points, 1 run now, 0 already completed, 1 failed"));
+  CHECK(status_of(tmp.path / "out" / "max_steps=100000") == "completed");
+  const auto rows = read_csv(tmp.path / "out" / "scan.csv");
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[0].at("status") == "diverged");
+  CHECK(rows[1].at("status") == "completed");
+
+  // The failed point is rerun from scratch, the completed one kept.
+  Outcome again = scan(file);
+  CHECK(again.code == 3);
+  CHECK_THAT(again.output, Contains("2 points, 0 run now, 1 already completed, 1 failed"));
+}
+
+TEST_CASE("a dry run lists the points and runs nothing", "[scan]") {
+  TempDir tmp("dry");
+  const fs::path file = make_scan(tmp.path, "[grid]\n\"flow.shear_rate\" = [0.5]\n\"contact.kn\" = [1e3, 1e4]\n");
+  Outcome o = scan(file, "--dry-run");
+  INFO(o.output);
+  CHECK(o.code == 0);
+  CHECK_THAT(o.output, Contains("2 points, 0 completed, 2 to run"));
+  CHECK_THAT(o.output, Contains("shear_rate=0.5__kn=1000") && Contains("shear_rate=0.5__kn=10000"));
+  CHECK_THAT(o.output, Contains("--set contact.kn=10000.0"));
+  CHECK(!fs::exists(tmp.path / "out"));
+}
+
+TEST_CASE("SIGTERM stops a scan: the runs end, finished points stay, the rest reruns later", "[scan]") {
+  TempDir tmp("signal");
+  // The second point would take minutes; it is stopped as soon as it has started.
+  const fs::path file = make_scan(tmp.path, "jobs = 1\n[grid]\n\"flow.strain\" = [0.02, 100.0]\n");
+  const fs::path out = tmp.path / "out", log = tmp.path / "scan.log";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, STDOUT_FILENO);
+    dup2(fd, STDERR_FILENO);
+    execl(kBinary.c_str(), "stribeck", "scan", file.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  REQUIRE(pid > 0);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!fs::exists(out / "strain=100" / "log.txt") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  kill(pid, SIGTERM);
+  int status = 0;
+  REQUIRE(waitpid(pid, &status, 0) == pid);
+  INFO(read_file(log));
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 128 + SIGTERM);
+  CHECK_THAT(read_file(log), Contains("stopped by SIGTERM"));
+  CHECK(status_of(out / "strain=0.02") == "completed");
+  CHECK(status_of(out / "strain=100") != "completed");
+  const auto rows = read_csv(out / "scan.csv");
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[0].at("status") == "completed");
+  CHECK(rows[1].at("status") == "interrupted");
+
+  // No run of this scan is left behind: every process naming its output directory has gone.
+  bool left = false;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string cmdline = read_file(e.path() / "cmdline");
+    left = left || cmdline.find((out / "strain=100").string()) != std::string::npos;
+  }
+  CHECK(!left);
+}
+
+TEST_CASE("scan files: points, names and overrides", "[scan]") {
+  const ScanFile s = parse_scan(R"(base = "../good_scene.toml"
+output = "runs/x"
+jobs = 3
+[set]
+flow.strain = 2.0
+[grid]
+"flow.shear_rate" = [0.01, 1e3]
+"repulsion.force" = [1, 2]
+[zip]
+"nondlvo.force" = [10.0, 20.0]
+"contact.friction" = ["brizmer", "log_decay"]
+)",
+                                kScans + "/inline.toml");
+  CHECK(s.jobs == 3);
+  CHECK(s.base == fs::path(std::string(STRIBECK_SOURCE_DIR) + "/tests/data/good_scene.toml").lexically_normal().string());
+  CHECK(s.varied_keys ==
+        std::vector<std::string>{"flow.shear_rate", "repulsion.force", "nondlvo.force", "contact.friction"});
+  CHECK(s.kinds == std::vector<ScanColumnKind>{ScanColumnKind::real, ScanColumnKind::integer, ScanColumnKind::real,
+                                               ScanColumnKind::text});
+  REQUIRE(s.points.size() == 8);
+  // The first grid key varies slowest, the zipped lists fastest and together.
+  CHECK(s.points[0].name == "shear_rate=0.01__repulsion.force=1__nondlvo.force=10__friction=brizmer");
+  CHECK(s.points[1].name == "shear_rate=0.01__repulsion.force=1__nondlvo.force=20__friction=log_decay");
+  CHECK(s.points[2].name == "shear_rate=0.01__repulsion.force=2__nondlvo.force=10__friction=brizmer");
+  CHECK(s.points[7].name == "shear_rate=1000__repulsion.force=2__nondlvo.force=20__friction=log_decay");
+  CHECK(s.points[7].directory == "runs/x/" + s.points[7].name);
+  CHECK(s.points[7].overrides ==
+        std::vector<std::string>{"flow.strain=2.0", "flow.shear_rate=1000.0", "repulsion.force=2", "nondlvo.force=20.0",
+                                 "contact.friction=\"log_decay\"",
+                                 "output.directory=\"runs/x/" + s.points[7].name + "\""});
+  const std::vector<Scene> scenes = validate_points(s);
+  REQUIRE(scenes.size() == 8);
+  CHECK(scenes[7].flow.shear_rate == 1000.0);
+  CHECK(scenes[7].flow.strain == 2.0);
+  CHECK(scenes[7].contact->friction == FrictionLaw::log_decay);
+  CHECK(scenes[7].output.directory == s.points[7].directory);
+}
+
+TEST_CASE("the example scans in cases/scans are valid", "[scan]") {
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(std::string(STRIBECK_SOURCE_DIR) + "/cases/scans")) {
+    if (e.path().extension() != ".toml") continue;
+    INFO(e.path().string());
+    CHECK_NOTHROW(validate_points(read_scan_file(e.path().string())));
+    ++n;
+  }
+  CHECK(n >= 2);
+}
+
+TEST_CASE("malformed scan files are rejected, naming the file, the key and what is allowed", "[scan]") {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(kScans))
+    if (e.path().extension() == ".toml") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  REQUIRE(files.size() >= 18);
+  for (const auto& file : files) {
+    INFO(file.filename().string());
+    const std::vector<std::string> expect = expectations(file);
+    REQUIRE(!expect.empty());
+    std::string message = "(accepted)";
+    try {
+      validate_points(read_scan_file(file.string()));
+    } catch (const ScanError& e) {
+      message = e.what();
+    }
+    CHECK_THAT(message, Contains(file.filename().string()));
+    for (const auto& x : expect) CHECK_THAT(message, Contains(x));
+  }
+
+  // Through the binary: exit code 2, nothing run.
+  Outcome o = scan(kScans + "/bad_point_value.toml");
+  CHECK(o.code == 2);
+  CHECK_THAT(o.output, Contains("point shear_rate=-1:"));
+  Outcome missing = scan(kScans + "/no_such_scan.toml");
+  CHECK(missing.code == 2);
+  CHECK_THAT(missing.output, Contains("cannot open scan file"));
+}
+
+TEST_CASE("the XDMF file describes every position frame of a results file", "[scan][xdmf]") {
+  TempDir tmp("xdmf");
+  const std::string h5 = (tmp.path / "results.h5").string();
+  {
+    H5mdWriter w(h5, "test");
+    w.write_radius({1.0, 1.4});
+    w.append_positions(0, 0.0, 0.0, {Vec3(1, 2, 3), Vec3(4, 5, 6)});
+    w.append_positions(10, 0.25, 0.5, {Vec3(1, 2, 3), Vec3(4, 5, 6)});
+    w.flush();
+  }
+  write_particles_xdmf(h5, (tmp.path / "results.xdmf").string());
+  const std::string x = read_file(tmp.path / "results.xdmf");
+  CHECK_THAT(x, Contains("CollectionType=\"Temporal\""));
+  CHECK_THAT(x, Contains("<Time Value=\"0.25\"/>"));
+  CHECK_THAT(x, Contains("TopologyType=\"Polyvertex\" NumberOfElements=\"2\""));
+  CHECK_THAT(x, Contains(">0 1</DataItem>"));  // connectivity, once
+  CHECK_THAT(x, Contains("<xi:include xpointer=\"element(/1/1/1/1/2)\"/>"));
+  // Each frame's slab: start, stride, count and the whole dataspace.
+  CHECK_THAT(x, Contains(">results.h5:/particles/all/position/value|0 0 0:1 1 1:1 2 3:2 2 3</DataItem>"));
+  CHECK_THAT(x, Contains(">results.h5:/particles/all/position/value|1 0 0:1 1 1:1 2 3:2 2 3</DataItem>"));
+  CHECK_THAT(x, Contains("<Attribute Name=\"radius\"") && Contains("results.h5:/particles/all/radius/value"));
+  CHECK(x.find("frame 2") == std::string::npos);
+
+  CHECK_THROWS_WITH(write_particles_xdmf((tmp.path / "missing.h5").string(), (tmp.path / "m.xdmf").string()),
+                    Contains("cannot open it as an HDF5 file"));
+}
