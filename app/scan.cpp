@@ -34,7 +34,7 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-constexpr const char* kObservables[] = {"eta_r/total",   "eta_r/hydrodynamic", "eta_r/contact",
+constexpr const char* kObservables[] = {"eta_r/total",      "eta_r/hydrodynamic", "eta_r/contact",
                                         "eta_r/noncontact", "N1", "N2", "microstructure/contact_number"};
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr const char* kCheckpoint = "checkpoint.bin";  // as engine/run.cpp names it
@@ -70,7 +70,7 @@ struct Point {
   const Scene* scene = nullptr;
   State state = State::pending;
   pid_t pid = -1;
-  std::string status = "not run";  // the table's word: completed, diverged, failed, interrupted, not run
+  std::string status = "not run";  // the table's word: completed, diverged, failed, interrupted, running, not run
   std::string message;
   nlohmann::json summary;  // null until read
 };
@@ -259,7 +259,9 @@ void write_h5(const std::string& path, const ScanFile& scan, const std::vector<C
   const hsize_t n = rows;
   const H5 space(H5Screate_simple(1, &n, nullptr), H5Sclose);
   for (const Column& c : cols) {
-    const hid_t file_type = c.kind == Column::integer ? H5T_STD_I64LE : c.kind == Column::real ? H5T_IEEE_F64LE : str.id;
+    const hid_t file_type = c.kind == Column::integer ? H5T_STD_I64LE
+                            : c.kind == Column::real  ? H5T_IEEE_F64LE
+                                                      : str.id;
     const H5 ds(H5Dcreate2(file.id, c.name.c_str(), file_type, space.id, lcpl.id, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
     herr_t ok = -1;
     if (ds.id >= 0 && c.kind == Column::integer)
@@ -292,7 +294,8 @@ void write_h5(const std::string& path, const ScanFile& scan, const std::vector<C
 // Through temporary files and renames: a reader, or a crash, never sees half a table.
 void write_tables(const ScanFile& scan, const std::vector<Point>& points) {
   const std::vector<Column> cols = table_columns(scan, points);
-  const std::string csv = (fs::path(scan.output) / "scan.csv").string(), h5 = (fs::path(scan.output) / "scan.h5").string();
+  const std::string csv = (fs::path(scan.output) / "scan.csv").string();
+  const std::string h5 = (fs::path(scan.output) / "scan.h5").string();
   write_csv(csv + ".tmp", cols, points.size());
   write_h5(h5 + ".tmp", scan, cols, points.size());
   fs::rename(csv + ".tmp", csv);
@@ -400,7 +403,7 @@ void finish(Point& point, int wait_status, bool interrupted) {
     point.message.clear();
     return;
   }
-  if (interrupted && said != "diverged") {
+  if ((interrupted || said == "interrupted") && said != "diverged") {
     point.state = State::interrupted;
     point.status = "interrupted";
     point.message = WIFSIGNALED(wait_status) ? "stopped by " + signal_name(WTERMSIG(wait_status))
@@ -443,9 +446,9 @@ class ScanProgress {
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
     std::string left = "time left unknown";
     if (finished > 0) left = "about " + duration(elapsed / finished * (to_run_ - finished)) + " left";
-    std::fprintf(stderr, "\r\033[Kscan: %zu / %zu points done (%zu running%s), %s elapsed, %s", kept_ + finished, total_,
-                 running, failed ? (", " + std::to_string(failed) + " failed").c_str() : "", duration(elapsed).c_str(),
-                 left.c_str());
+    const std::string failures = failed ? ", " + std::to_string(failed) + " failed" : "";
+    std::fprintf(stderr, "\r\033[Kscan: %zu / %zu points done (%zu running%s), %s elapsed, %s", kept_ + finished,
+                 total_, running, failures.c_str(), duration(elapsed).c_str(), left.c_str());
     std::fflush(stderr);
     drawn_ = true;
   }
@@ -478,6 +481,103 @@ int lock_output(const std::string& output) {
   return fd;  // held until the process ends
 }
 
+// The points with what their directories already hold. A completed point computed with other settings would
+// silently stand in for this scan's, and it is never overwritten either: the user decides (ScanError).
+std::vector<Point> classify(const ScanFile& scan, const std::vector<Scene>& scenes) {
+  std::vector<Point> points;
+  std::string mismatched;
+  for (std::size_t i = 0; i < scan.points.size(); ++i) {
+    Point& pt = points.emplace_back();
+    pt.spec = &scan.points[i];
+    pt.scene = &scenes[i];
+    const fs::path dir(pt.spec->directory);
+    const auto summary = read_json((dir / "summary.json").string());
+    if (!summary || summary->value("status", "") != "completed") continue;
+    if (const std::string diff = scene_mismatch(dir / "scene.toml", *pt.scene); !diff.empty()) {
+      mismatched += "\n  " + pt.spec->directory + ": " + diff;
+      continue;
+    }
+    pt.state = State::kept;
+    pt.status = "completed";
+    pt.summary = *summary;
+  }
+  if (!mismatched.empty())
+    throw ScanError(scan.source + ": these points were completed with a different scene; delete their " +
+                    "directories to recompute them, or choose another output:" + mismatched);
+  return points;
+}
+
+void print_plan(const ScanFile& scan, const std::vector<Point>& points, int jobs) {
+  std::size_t kept = 0;
+  for (const Point& p : points) kept += p.state == State::kept;
+  std::cout << scan.source << ": " << points.size() << " points, " << kept << " completed, " << points.size() - kept
+            << " to run, " << jobs << " at a time\n";
+  for (const Point& p : points) {
+    std::cout << (p.state == State::kept ? "  done  " : "  run   ") << p.spec->name << "\n";
+    if (p.state == State::kept) continue;
+    std::cout << "        ";
+    for (const std::string& a : command_of(scan, *p.spec)) std::cout << " " << shell_quoted(a);
+    std::cout << "\n";
+  }
+}
+
+// Runs the pending points, `jobs` at a time, until all have ended or a signal has stopped the scan; rewrites
+// the tables after every point. Returns the number of failed points.
+std::size_t run_points(const ScanFile& scan, std::vector<Point>& points, int jobs, std::size_t kept) {
+  ScanProgress progress(points.size(), kept, points.size() - kept);
+  std::size_t next = 0, running = 0, finished = 0, failed = 0;
+  int forwarded = 0;  // signals passed on so far
+  auto ended = [&](const Point& p) {
+    ++finished;
+    if (p.state == State::failed) {
+      ++failed;
+      progress.clear();
+      std::cerr << "stribeck scan: point " << p.spec->name << " " << p.status << ": " << p.message
+                << " (log: " << (fs::path(p.spec->directory) / "log.txt").string() << ")\n";
+    }
+    try {
+      write_tables(scan, points);
+    } catch (const std::exception& e) {
+      progress.clear();
+      std::cerr << "stribeck scan: " << e.what() << "\n";
+    }
+  };
+  try {
+    write_tables(scan, points);  // at once, so that the table lists every point from the start
+  } catch (const std::exception& e) {
+    std::cerr << "stribeck scan: " << e.what() << "\n";
+  }
+
+  while (true) {
+    if (g_signals > forwarded) {
+      // The first signal asks the runs to stop; a second one insists.
+      forwarded = g_signals;
+      for (const Point& p : points)
+        if (p.state == State::running) kill(-p.pid, forwarded > 1 ? SIGKILL : g_signal);
+    }
+    int status = 0;
+    pid_t pid;
+    while (running > 0 && (pid = waitpid(-1, &status, WNOHANG)) > 0)
+      for (Point& p : points)
+        if (p.state == State::running && p.pid == pid) {
+          finish(p, status, g_signal != 0);
+          --running;
+          ended(p);
+        }
+    while (!g_signal && running < static_cast<std::size_t>(jobs) && next < points.size()) {
+      Point& p = points[next++];
+      if (p.state != State::pending) continue;
+      if (launch(scan, p)) ++running;
+      else ended(p);
+    }
+    if (running == 0 && (g_signal || next >= points.size())) break;
+    progress.draw(finished, running, failed);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));  // polling keeps signals and reaping race-free
+  }
+  progress.finish();
+  return failed;
+}
+
 }  // namespace
 
 CLI::App* add_scan_subcommand(CLI::App& app, ScanOptions& options) {
@@ -496,56 +596,21 @@ int run_scan(const ScanOptions& options) {
   try {
     scan = read_scan_file(options.file);
     scenes = validate_points(scan);
-    std::string mismatched;
-    for (std::size_t i = 0; i < scan.points.size(); ++i) {
-      Point& pt = points.emplace_back();
-      pt.spec = &scan.points[i];
-      pt.scene = &scenes[i];
-      const fs::path dir(pt.spec->directory);
-      const auto summary = read_json((dir / "summary.json").string());
-      if (!summary || summary->value("status", "") != "completed") continue;
-      // A finished point computed with other settings would silently stand in for this scan's; it is never
-      // overwritten either, so the user decides.
-      if (const std::string diff = scene_mismatch(dir / "scene.toml", *pt.scene); !diff.empty()) {
-        mismatched += "\n  " + pt.spec->directory + ": " + diff;
-        continue;
-      }
-      pt.state = State::kept;
-      pt.status = "completed";
-      pt.summary = *summary;
-    }
-    if (!mismatched.empty())
-      throw ScanError(scan.source + ": these points were completed with a different scene; delete their " +
-                      "directories to recompute them, or choose another output:" + mismatched);
+    points = classify(scan, scenes);
   } catch (const ScanError& e) {
     std::cerr << "stribeck scan: " << e.what() << "\n";
     return 2;
   }
   const int jobs = options.jobs > 0 ? options.jobs : scan.jobs;
-
-  std::size_t kept = 0;
-  for (const Point& p : points) kept += p.state == State::kept;
   if (options.dry_run) {
-    std::cout << scan.source << ": " << points.size() << " points, " << kept << " completed, "
-              << points.size() - kept << " to run, " << jobs << " at a time\n";
-    for (const Point& p : points) {
-      std::cout << (p.state == State::kept ? "  done  " : "  run   ") << p.spec->name << "\n";
-      if (p.state == State::kept) continue;
-      std::cout << "        ";
-      for (const std::string& a : command_of(scan, *p.spec)) std::cout << " " << shell_quoted(a);
-      std::cout << "\n";
-    }
+    print_plan(scan, points, jobs);
     return 0;
   }
 
   std::error_code ec;
   fs::create_directories(scan.output, ec);
-  if (ec) {
-    std::cerr << "stribeck scan: " << scan.source << ": output = '" << scan.output << "': cannot create it ("
-              << ec.message() << ")\n";
-    return 2;
-  }
   try {
+    if (ec) throw ScanError("output = '" + scan.output + "': cannot create it (" + ec.message() + ")");
     lock_output(scan.output);
   } catch (const ScanError& e) {
     std::cerr << "stribeck scan: " << scan.source << ": " << e.what() << "\n";
@@ -554,73 +619,19 @@ int run_scan(const ScanOptions& options) {
 
   install_handlers();
   const auto start = Clock::now();
-  ScanProgress progress(points.size(), kept, points.size() - kept);
-  std::size_t next = 0, running = 0, finished = 0, failed = 0;
-  int forwarded = 0;  // signals passed on so far
-  auto report_failure = [&](const Point& p) {
-    progress.clear();
-    std::cerr << "stribeck scan: point " << p.spec->name << " " << p.status << ": " << p.message
-              << " (log: " << (fs::path(p.spec->directory) / "log.txt").string() << ")\n";
-  };
-  auto tables = [&] {
-    try {
-      write_tables(scan, points);
-    } catch (const std::exception& e) {
-      progress.clear();
-      std::cerr << "stribeck scan: " << e.what() << "\n";
-    }
-  };
-  tables();
+  std::size_t kept = 0;
+  for (const Point& p : points) kept += p.state == State::kept;
+  const std::size_t failed = run_points(scan, points, jobs, kept);
 
-  while (true) {
-    if (g_signals > forwarded) {
-      // The first signal asks the runs to stop; a second one insists.
-      forwarded = g_signals;
-      for (const Point& p : points)
-        if (p.state == State::running) kill(-p.pid, forwarded > 1 ? SIGKILL : g_signal);
-    }
-    while (!g_signal && running < static_cast<std::size_t>(jobs) && next < points.size()) {
-      Point& p = points[next++];
-      if (p.state != State::pending) continue;
-      if (launch(scan, p)) {
-        ++running;
-      } else {
-        ++finished;
-        ++failed;
-        report_failure(p);
-        tables();
-      }
-    }
-    int status = 0;
-    pid_t pid;
-    while (running > 0 && (pid = waitpid(-1, &status, WNOHANG)) > 0) {
-      for (Point& p : points) {
-        if (p.state != State::running || p.pid != pid) continue;
-        finish(p, status, g_signal != 0);
-        --running;
-        ++finished;
-        if (p.state == State::failed) {
-          ++failed;
-          report_failure(p);
-        }
-        tables();
-      }
-    }
-    if (running == 0 && (g_signal || next >= points.size())) break;
-    progress.draw(finished, running, failed);
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));  // polling keeps signals and reaping race-free
-  }
-  progress.finish();
-
-  std::size_t completed = 0, interrupted = 0;
+  std::size_t completed = 0, unfinished = 0;
   for (const Point& p : points) {
     completed += p.state == State::completed || p.state == State::kept;
-    interrupted += p.state == State::interrupted || p.state == State::pending;
+    unfinished += p.state == State::interrupted || p.state == State::pending;
   }
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   std::cout << "scan " << scan.source << ": " << points.size() << " points, " << completed - kept << " run now, "
             << kept << " already completed, " << failed << " failed";
-  if (interrupted) std::cout << ", " << interrupted << " not finished";
+  if (unfinished) std::cout << ", " << unfinished << " not finished";
   std::cout << " (" << duration(seconds) << ")\n"
             << "table: " << (fs::path(scan.output) / "scan.csv").string() << ", "
             << (fs::path(scan.output) / "scan.h5").string() << "\n";

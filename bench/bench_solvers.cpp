@@ -458,14 +458,23 @@ int main(int argc, char** argv) {
       nnz = std::max(nnz, s.A.values.size());
     }
     // How far a warm start begins from the answer: |x_k - x_{k-1}| / |x_k| between consecutive solutions.
+    // Its cosine tells a fresh direction (near 0) from a velocity that flips each step (near -1).
+    auto cosine = [](const std::vector<double>& u, const std::vector<double>& v) {
+      double uv = 0;
+      for (std::size_t k = 0; k < u.size(); ++k) uv += u[k] * v[k];
+      return uv / (norm(u) * norm(v));
+    };
     std::vector<double> change{relative_error(c.before, c.systems[0].reference)};
-    for (std::size_t k = 1; k < c.systems.size(); ++k)
+    std::vector<double> alignment{cosine(c.before, c.systems[0].reference)};
+    for (std::size_t k = 1; k < c.systems.size(); ++k) {
       change.push_back(relative_error(c.systems[k - 1].reference, c.systems[k].reference));
+      alignment.push_back(cosine(c.systems[k - 1].reference, c.systems[k].reference));
+    }
     std::printf("\nN = %d (box %.4g, %d unknowns, %zu stored nonzeros, %d sparsity pattern%s in %zu systems); "
                 "capture %.1f s; reference (CHOLMOD supernodal METIS) residual <= %.1e; warm start from the previous"
-                " solution is off by %.2g (median relative difference)\n",
+                " solution is off by %.2g (median relative difference, cosine %.2f)\n",
                 c.particles, c.box, 6 * c.particles, nnz, c.patterns, c.patterns == 1 ? "" : "s", c.systems.size(),
-                c.seconds, reference_residual, median(change));
+                c.seconds, reference_residual, median(change), median(alignment));
 #ifdef STRIBECK_HAVE_PETSC
     if (o.petsc) print_condition(c, o.max_it);
 #endif

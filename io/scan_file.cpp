@@ -111,9 +111,10 @@ std::string label_text(const Value& v) {
 
 std::string file_name_safe(const std::string& s) {
   std::string out;
-  for (unsigned char ch : s) out += std::isalnum(ch) || std::string("._+,-").find(static_cast<char>(ch)) != std::string::npos
-                                        ? static_cast<char>(ch)
-                                        : '_';
+  for (unsigned char ch : s) {
+    const bool safe = std::isalnum(ch) || std::string("._+,-").find(static_cast<char>(ch)) != std::string::npos;
+    out += safe ? static_cast<char>(ch) : '_';
+  }
   return out;
 }
 
@@ -154,8 +155,9 @@ class Reader {
            (table == "set" ? "value" : "[values]") + " lines");
     flatten(it->second, "", table, out);
     std::sort(out.begin(), out.end(), [](const Entry& a, const Entry& b) { return a.at < b.at; });
-    for (std::size_t i = 1; i < out.size(); ++i)
-      if (out[i].key == out[i - 1].key) fail("[" + table + "] " + out[i].key + " is given twice");
+    std::set<std::string> seen;
+    for (const Entry& e : out)
+      if (!seen.insert(e.key).second) fail("[" + table + "] " + e.key + " is given twice");
     return out;
   }
 

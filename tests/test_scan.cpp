@@ -118,7 +118,8 @@ using Times = std::map<std::string, fs::file_time_type>;
 Times summary_times(const fs::path& output) {
   Times t;
   for (const auto& e : fs::directory_iterator(output))
-    if (fs::exists(e.path() / "summary.json")) t[e.path().filename().string()] = fs::last_write_time(e.path() / "summary.json");
+    if (fs::exists(e.path() / "summary.json"))
+      t[e.path().filename().string()] = fs::last_write_time(e.path() / "summary.json");
   return t;
 }
 
@@ -198,7 +199,8 @@ TEST_CASE("a scan of four points runs them all, a rerun runs none, a lost point 
   Outcome changed = scan(file);
   INFO(changed.output);
   CHECK(changed.code == 2);
-  CHECK_THAT(changed.output, Contains("completed with a different scene") && Contains("flow.strain = 0.02 there, 0.03 now"));
+  CHECK_THAT(changed.output,
+             Contains("completed with a different scene") && Contains("flow.strain = 0.02 there, 0.03 now"));
   CHECK(summary_times(out) == after);
 }
 
@@ -237,11 +239,16 @@ TEST_CASE("a dry run lists the points and runs nothing", "[scan]") {
   CHECK(!fs::exists(tmp.path / "out"));
 }
 
-TEST_CASE("SIGTERM stops a scan: the runs end, finished points stay, the rest reruns later", "[scan]") {
+TEST_CASE("SIGTERM stops a scan, finished points stay, and a rerun resumes the interrupted one", "[scan]") {
   TempDir tmp("signal");
-  // The second point would take minutes; it is stopped as soon as it has started.
-  const fs::path file = make_scan(tmp.path, "jobs = 1\n[grid]\n\"flow.strain\" = [0.02, 100.0]\n");
-  const fs::path out = tmp.path / "out", log = tmp.path / "scan.log";
+  // The second point takes a few seconds; it is stopped once it has written its first checkpoint.
+  const fs::path file = make_scan(tmp.path, R"(jobs = 1
+[set]
+"output.checkpoint_every" = 0.1
+[grid]
+"flow.strain" = [0.02, 2.0]
+)");
+  const fs::path out = tmp.path / "out", log = tmp.path / "scan.log", second = out / "strain=2";
   const pid_t pid = fork();
   if (pid == 0) {
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -252,9 +259,8 @@ TEST_CASE("SIGTERM stops a scan: the runs end, finished points stay, the rest re
   }
   REQUIRE(pid > 0);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (!fs::exists(out / "strain=100" / "log.txt") && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  while (!fs::exists(second / "checkpoint.bin") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   kill(pid, SIGTERM);
   int status = 0;
   REQUIRE(waitpid(pid, &status, 0) == pid);
@@ -263,7 +269,7 @@ TEST_CASE("SIGTERM stops a scan: the runs end, finished points stay, the rest re
   CHECK(WEXITSTATUS(status) == 128 + SIGTERM);
   CHECK_THAT(read_file(log), Contains("stopped by SIGTERM"));
   CHECK(status_of(out / "strain=0.02") == "completed");
-  CHECK(status_of(out / "strain=100") != "completed");
+  CHECK(status_of(second) != "completed");
   const auto rows = read_csv(out / "scan.csv");
   REQUIRE(rows.size() == 2);
   CHECK(rows[0].at("status") == "completed");
@@ -273,9 +279,18 @@ TEST_CASE("SIGTERM stops a scan: the runs end, finished points stay, the rest re
   bool left = false;
   for (const auto& e : fs::directory_iterator("/proc")) {
     const std::string cmdline = read_file(e.path() / "cmdline");
-    left = left || cmdline.find((out / "strain=100").string()) != std::string::npos;
+    left = left || cmdline.find(second.string()) != std::string::npos;
   }
   CHECK(!left);
+
+  const Times before = summary_times(out);
+  Outcome again = scan(file);
+  INFO(again.output);
+  CHECK(again.code == 0);
+  CHECK_THAT(again.output, Contains("2 points, 1 run now, 1 already completed"));
+  CHECK(status_of(second) == "completed");
+  CHECK(nlohmann::json::parse(read_file(second / "summary.json")).value("resumed_from_checkpoint", false));
+  CHECK(summary_times(out).at("strain=0.02") == before.at("strain=0.02"));
 }
 
 TEST_CASE("scan files: points, names and overrides", "[scan]") {
@@ -293,7 +308,8 @@ flow.strain = 2.0
 )",
                                 kScans + "/inline.toml");
   CHECK(s.jobs == 3);
-  CHECK(s.base == fs::path(std::string(STRIBECK_SOURCE_DIR) + "/tests/data/good_scene.toml").lexically_normal().string());
+  const fs::path good = fs::path(STRIBECK_SOURCE_DIR) / "tests/data/good_scene.toml";
+  CHECK(s.base == good.lexically_normal().string());
   CHECK(s.varied_keys ==
         std::vector<std::string>{"flow.shear_rate", "repulsion.force", "nondlvo.force", "contact.friction"});
   CHECK(s.kinds == std::vector<ScanColumnKind>{ScanColumnKind::real, ScanColumnKind::integer, ScanColumnKind::real,

@@ -57,7 +57,8 @@ def main():
         sys.exit(f"{args.scan_csv}: {args.x} is not a varied key; varied: {', '.join(varied) or 'none'}")
     done = [r for r in rows if r["status"] == "completed"]
     if len(done) < len(rows):
-        print(f"{args.scan_csv}: {len(rows) - len(done)} of {len(rows)} points not completed, left out", file=sys.stderr)
+        print(f"{args.scan_csv}: {len(rows) - len(done)} of {len(rows)} points not completed, left out",
+              file=sys.stderr)
     if not done:
         sys.exit(f"{args.scan_csv}: no completed point to plot")
 
