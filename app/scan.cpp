@@ -25,6 +25,7 @@
 #include <thread>
 #include <vector>
 
+#include "engine/run_checkpoint.hpp"
 #include "io/scan_file.hpp"
 #include "io/scene_reader.hpp"
 
@@ -37,7 +38,7 @@ using Clock = std::chrono::steady_clock;
 constexpr const char* kObservables[] = {"eta_r/total",      "eta_r/hydrodynamic", "eta_r/contact",
                                         "eta_r/noncontact", "N1", "N2", "microstructure/contact_number"};
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr const char* kCheckpoint = "checkpoint.bin";  // as engine/run.cpp names it
+constexpr const char* kCheckpoint = kCheckpointFile;
 
 // ------------------------------------------------------------------------------------------------
 // Signals: the handler only records; the scheduling loop forwards them to the children, which run in process

@@ -8,10 +8,11 @@
 #include <memory>
 #include <optional>
 
-#include "engine/block_average.hpp"
 #include "engine/initial_configuration.hpp"
 #include "engine/microstructure.hpp"
 #include "engine/observables.hpp"
+#include "engine/run_checkpoint.hpp"
+#include "engine/run_summary.hpp"
 #include "engine/simulation.hpp"
 #include "io/binary_archive.hpp"
 #include "io/h5md_reader.hpp"
@@ -28,14 +29,6 @@ namespace stribeck {
 namespace {
 constexpr const char* kVersion = "0.1.0";
 
-nlohmann::json mean_error_json(const std::vector<double>& strains, const std::vector<double>& values, double from) {
-  std::vector<double> steady;
-  for (std::size_t k = 0; k < values.size(); ++k)
-    if (strains[k] >= from) steady.push_back(values[k]);
-  const MeanError m = block_average(steady);
-  return {{"mean", m.mean}, {"error", m.error}, {"samples", m.samples}, {"error_converged", m.converged}};
-}
-
 void ensure_directory(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -45,65 +38,6 @@ void ensure_directory(const std::string& dir) {
   if (!out) throw std::runtime_error("output.directory = '" + dir + "': not writable");
   out.close();
   std::filesystem::remove(probe, ec);
-}
-
-nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const ObservableRecorder& rec,
-                            const RunOutcome& outcome, double wall_seconds) {
-  nlohmann::json j;
-  j["status"] = outcome.completed ? "completed" : outcome.signal ? "interrupted" : "diverged";
-  j["resumed_from_checkpoint"] = outcome.resumed;
-  if (!outcome.completed) j["message"] = outcome.message;
-  j["N"] = sim.positions().size();
-  double solid = 0;
-  for (double a : sim.radii()) solid += 4.0 / 3.0 * 3.14159265358979323846 * a * a * a;
-  j["phi"] = solid / sim.box().volume();
-  const Vec3& L = sim.box().lengths();
-  j["box"] = {L.x(), L.y(), L.z()};
-  j["shear_rate"] = scene.flow.shear_rate;
-  j["strain"] = sim.strain();
-  j["steady_from"] = scene.flow.steady_from;
-  nlohmann::json averages;
-  for (const auto& [name, values] : rec.series())
-    averages[name] = mean_error_json(rec.sample_strains(), values, scene.flow.steady_from);
-  if (scene.stress.einstein && averages.contains("eta_r/total")) {
-    averages["eta_r/total"]["mean"] = averages["eta_r/total"]["mean"].get<double>() + 2.5 * j["phi"].get<double>();
-    averages["eta_r/total"]["includes_einstein"] = true;
-  }
-  j["averages"] = averages;
-  if (scene.flow.control == FlowControl::stress && averages.contains("shear_rate")) {
-    // η_r = (σ_xy/σ0)/γ̂ with the time-averaged rate: the viscosity of the controlled-stress flow curve.
-    const double rate = averages["shear_rate"]["mean"].get<double>();
-    const double rate_error = averages["shear_rate"]["error"].get<double>();
-    j["stress_control"] = {{"target_stress", scene.flow.stress},
-                           {"mean_shear_rate", rate},
-                           {"eta_r", scene.flow.stress / rate},
-                           {"eta_r_error", scene.flow.stress * rate_error / (rate * rate)}};
-  }
-  j["steps"] = sim.steps();
-  j["steps_per_unit_strain"] = sim.strain() > 0 ? sim.steps() / sim.strain() : 0.0;
-  j["neighbour_rebuilds"] = sim.neighbours().builds();
-  j["symbolic_analyses"] = sim.analyses();
-  j["fixed_point_passes"] = rec.fixed_point_passes();
-  j["steps_with_fixed_point_passes"] = rec.steps_with_passes();
-  j["step_retries"] = rec.step_retries();
-  j["newton_iterations"] = rec.newton_iterations();
-  j["steps_with_newton_iterations"] = rec.steps_with_newton();
-  nlohmann::json hist;
-  for (const auto& [name, values] : rec.steady_histograms(scene.flow.steady_from)) hist[name] = values;
-  hist["gap_bin_centres"] = kGapHistogram.centres();
-  hist["mu_bin_centres"] = kMuHistogram.centres();
-  j["steady_histograms"] = hist;
-  j["simplicial_fallbacks"] = rec.fallbacks();
-  j["max_relative_residual"] = rec.max_residual();
-  const PhaseSeconds& s = sim.seconds();
-  j["seconds"] = {{"neighbour_search", s.neighbour}, {"assembly", s.assembly}, {"analysis", s.analysis},
-                  {"factorization", s.factorization}, {"solve", s.solve}, {"stress_and_motion", s.other},
-                  {"wall", wall_seconds}};
-  j["solver"] = sim.solver_description();
-  const char* omp = std::getenv("OMP_NUM_THREADS");
-  const char* blas = std::getenv("OPENBLAS_NUM_THREADS");
-  j["threads"] = {{"OMP_NUM_THREADS", omp ? omp : "unset"}, {"OPENBLAS_NUM_THREADS", blas ? blas : "unset"}};
-  return j;
 }
 
 bool completed_summary(const std::string& path) {
@@ -145,43 +79,6 @@ void replay_samples(H5mdWriter& out, const ObservableRecorder& rec) {
       out.append_observable(name, step, time, strains[k], values);
   }
   out.flush();
-}
-
-// Run-loop state that a checkpoint carries besides the simulation and the recorder.
-struct Schedule {
-  double next_sample = 0, next_snapshot = 0, next_checkpoint = 0;
-  std::int64_t snapshots = 1;  // frames in the results file, the initial one included
-};
-
-const char* kCheckpointName = "/checkpoint.bin";
-
-void write_checkpoint(const Scene& scene, const Simulation& sim, const ObservableRecorder& rec, const Schedule& s) {
-  ArchiveWriter out(scene.output.directory + kCheckpointName);
-  out.put(scene.resolved_toml);
-  sim.save(out);
-  rec.save(out);
-  out.put(s.next_sample);
-  out.put(s.next_snapshot);
-  out.put(s.next_checkpoint);
-  out.put(s.snapshots);
-  out.commit();
-}
-
-// True when a checkpoint of this very scene was found and restored.
-bool restore_checkpoint(const Scene& scene, Simulation& sim, ObservableRecorder& rec, Schedule& s) {
-  const std::string path = scene.output.directory + kCheckpointName;
-  if (!std::filesystem::exists(path)) return false;
-  ArchiveReader in(path);
-  if (in.get_string() != scene.resolved_toml)
-    throw std::runtime_error("output.directory = '" + scene.output.directory +
-                             "' holds a checkpoint of a different scene; remove it or choose another directory");
-  sim.restore(in);
-  rec.restore(in);
-  s.next_sample = in.get_double();
-  s.next_snapshot = in.get_double();
-  s.next_checkpoint = in.get_double();
-  s.snapshots = in.get_int();
-  return true;
 }
 
 volatile std::sig_atomic_t g_signal = 0;

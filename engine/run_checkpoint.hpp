@@ -1,0 +1,24 @@
+// The checkpoint of a run (issue 5): simulation, recorder and the run loop's schedule, bitwise, in
+// output.directory/checkpoint.bin, so that a restarted run continues exactly where it stopped.
+#pragma once
+#include <cstdint>
+
+#include "engine/observables.hpp"
+#include "engine/simulation.hpp"
+#include "io/scene.hpp"
+
+namespace stribeck {
+
+inline constexpr const char* kCheckpointFile = "checkpoint.bin";
+
+// Run-loop state that a checkpoint carries besides the simulation and the recorder.
+struct Schedule {
+  double next_sample = 0, next_snapshot = 0, next_checkpoint = 0;
+  std::int64_t snapshots = 1;  // frames in the results file, the initial one included
+};
+
+void write_checkpoint(const Scene& scene, const Simulation& sim, const ObservableRecorder& rec, const Schedule& s);
+// True when a checkpoint of this very scene was found and restored; a checkpoint of another scene throws.
+bool restore_checkpoint(const Scene& scene, Simulation& sim, ObservableRecorder& rec, Schedule& s);
+
+}  // namespace stribeck

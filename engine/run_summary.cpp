@@ -1,0 +1,80 @@
+#include "engine/run_summary.hpp"
+
+#include <cstdlib>
+
+#include "engine/block_average.hpp"
+#include "engine/microstructure.hpp"
+
+namespace stribeck {
+
+namespace {
+nlohmann::json mean_error_json(const std::vector<double>& strains, const std::vector<double>& values, double from) {
+  std::vector<double> steady;
+  for (std::size_t k = 0; k < values.size(); ++k)
+    if (strains[k] >= from) steady.push_back(values[k]);
+  const MeanError m = block_average(steady);
+  return {{"mean", m.mean}, {"error", m.error}, {"samples", m.samples}, {"error_converged", m.converged}};
+}
+
+}  // namespace
+
+nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const ObservableRecorder& rec,
+                            const RunOutcome& outcome, double wall_seconds) {
+  nlohmann::json j;
+  j["status"] = outcome.completed ? "completed" : outcome.signal ? "interrupted" : "diverged";
+  j["resumed_from_checkpoint"] = outcome.resumed;
+  if (!outcome.completed) j["message"] = outcome.message;
+  j["N"] = sim.positions().size();
+  double solid = 0;
+  for (double a : sim.radii()) solid += 4.0 / 3.0 * 3.14159265358979323846 * a * a * a;
+  j["phi"] = solid / sim.box().volume();
+  const Vec3& L = sim.box().lengths();
+  j["box"] = {L.x(), L.y(), L.z()};
+  j["shear_rate"] = scene.flow.shear_rate;
+  j["strain"] = sim.strain();
+  j["steady_from"] = scene.flow.steady_from;
+  nlohmann::json averages;
+  for (const auto& [name, values] : rec.series())
+    averages[name] = mean_error_json(rec.sample_strains(), values, scene.flow.steady_from);
+  if (scene.stress.einstein && averages.contains("eta_r/total")) {
+    averages["eta_r/total"]["mean"] = averages["eta_r/total"]["mean"].get<double>() + 2.5 * j["phi"].get<double>();
+    averages["eta_r/total"]["includes_einstein"] = true;
+  }
+  j["averages"] = averages;
+  if (scene.flow.control == FlowControl::stress && averages.contains("shear_rate")) {
+    // η_r = (σ_xy/σ0)/γ̂ with the time-averaged rate: the viscosity of the controlled-stress flow curve.
+    const double rate = averages["shear_rate"]["mean"].get<double>();
+    const double rate_error = averages["shear_rate"]["error"].get<double>();
+    j["stress_control"] = {{"target_stress", scene.flow.stress},
+                           {"mean_shear_rate", rate},
+                           {"eta_r", scene.flow.stress / rate},
+                           {"eta_r_error", scene.flow.stress * rate_error / (rate * rate)}};
+  }
+  j["steps"] = sim.steps();
+  j["steps_per_unit_strain"] = sim.strain() > 0 ? sim.steps() / sim.strain() : 0.0;
+  j["neighbour_rebuilds"] = sim.neighbours().builds();
+  j["symbolic_analyses"] = sim.analyses();
+  j["fixed_point_passes"] = rec.fixed_point_passes();
+  j["steps_with_fixed_point_passes"] = rec.steps_with_passes();
+  j["step_retries"] = rec.step_retries();
+  j["newton_iterations"] = rec.newton_iterations();
+  j["steps_with_newton_iterations"] = rec.steps_with_newton();
+  nlohmann::json hist;
+  for (const auto& [name, values] : rec.steady_histograms(scene.flow.steady_from)) hist[name] = values;
+  hist["gap_bin_centres"] = kGapHistogram.centres();
+  hist["mu_bin_centres"] = kMuHistogram.centres();
+  j["steady_histograms"] = hist;
+  j["simplicial_fallbacks"] = rec.fallbacks();
+  j["max_relative_residual"] = rec.max_residual();
+  const PhaseSeconds& s = sim.seconds();
+  j["seconds"] = {{"neighbour_search", s.neighbour}, {"assembly", s.assembly}, {"analysis", s.analysis},
+                  {"factorization", s.factorization}, {"solve", s.solve}, {"stress_and_motion", s.other},
+                  {"wall", wall_seconds}};
+  j["solver"] = sim.solver_description();
+  const char* omp = std::getenv("OMP_NUM_THREADS");
+  const char* blas = std::getenv("OPENBLAS_NUM_THREADS");
+  j["threads"] = {{"OMP_NUM_THREADS", omp ? omp : "unset"}, {"OPENBLAS_NUM_THREADS", blas ? blas : "unset"}};
+  return j;
+}
+
+}  // namespace stribeck
