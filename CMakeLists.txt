@@ -65,7 +65,15 @@ target_link_libraries(stribeck_tests PRIVATE stribeck_core catch_main)
 target_compile_definitions(stribeck_tests PRIVATE STRIBECK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
                            STRIBECK_BINARY="$<TARGET_FILE:stribeck>")
 add_dependencies(stribeck_tests stribeck)
-catch_discover_tests(stribeck_tests TEST_SPEC "~[stability]" PROPERTIES LABELS unit)
+# Open MPI does not free what it allocates at finalize, so LeakSanitizer would flag every test that starts
+# MPI. Those tests (PETSc, and the MPI run) keep address and UB checks but not leak checks.
+set(MPI_TEST_ENVIRONMENT "")
+if(STRIBECK_SANITIZE)
+  set(MPI_TEST_ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()
+catch_discover_tests(stribeck_tests TEST_SPEC "~[stability]~[petsc]" PROPERTIES LABELS unit)
+catch_discover_tests(stribeck_tests TEST_SPEC "[petsc]~[stability]" TEST_PREFIX "petsc:"
+                     PROPERTIES LABELS unit ENVIRONMENT "${MPI_TEST_ENVIRONMENT}")
 
 # Long runs: outside the default suite (ctest -L stability).
 catch_discover_tests(stribeck_tests TEST_SPEC "[stability]" TEST_PREFIX "stability:" PROPERTIES LABELS stability)
@@ -75,7 +83,7 @@ if(STRIBECK_PETSC)
   add_test(NAME mpi_matches_serial
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi_matches_serial.sh ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:stribeck>
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests/data/mpi_scene.toml ${CMAKE_CURRENT_BINARY_DIR}/mpi_matches_serial)
-  set_tests_properties(mpi_matches_serial PROPERTIES LABELS mpi TIMEOUT 60)
+  set_tests_properties(mpi_matches_serial PROPERTIES LABELS mpi TIMEOUT 60 ENVIRONMENT "${MPI_TEST_ENVIRONMENT}")
 endif()
 
 # Each benchmark is a program of its own: bench/bench_engine.cpp -> stribeck_bench_engine.
