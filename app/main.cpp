@@ -15,6 +15,7 @@
 #include "engine/run.hpp"
 #include "io/progress.hpp"
 #include "io/scene_reader.hpp"
+#include "io/toml_text.hpp"
 #ifdef STRIBECK_HAVE_PETSC
 #include "solver/petsc_session.hpp"
 #endif
@@ -54,15 +55,6 @@ SplitArguments split_arguments(int argc, char** argv) {
   return a;
 }
 
-// A TOML basic string, so that an override carries the text verbatim whatever it contains.
-std::string toml_string(const std::string& s) {
-  std::string out = "\"";
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') out += '\\';
-    out += static_cast<unsigned char>(ch) < 0x20 ? ' ' : ch;  // control characters cannot be in a TOML string
-  }
-  return out + "\"";
-}
 
 #ifdef STRIBECK_HAVE_PETSC
 // Started by mpirun/mpiexec (Open MPI, MPICH, PMIx): then MPI must be initialised even for CHOLMOD, so
@@ -125,7 +117,7 @@ int main(int argc, char** argv) {
     if (!petsc_options.empty()) {
       const std::string combined =
           scene.solver.petsc_options.empty() ? petsc_options : scene.solver.petsc_options + " " + petsc_options;
-      overrides.push_back("solver.petsc_options=" + toml_string(combined));
+      overrides.push_back("solver.petsc_options=" + stribeck::toml_quote(combined));
       scene = stribeck::read_scene(scene_path, overrides);
     }
   } catch (const stribeck::SceneError& e) {

@@ -1,4 +1,5 @@
 #include "io/scan_file.hpp"
+#include "io/toml_text.hpp"
 
 #include <toml.hpp>
 
@@ -28,30 +29,7 @@ constexpr int kMaxJobs = 1024;
 // ------------------------------------------------------------------------------------------------
 // Value text. Overrides must read back as the same TOML value; labels must be short and file-name safe.
 
-std::string shortest(double x) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);  // shortest text that reads back to x
-  return std::string(buf, r.ptr);
-}
 
-std::string quote(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char ch : s) {
-    if (ch == '"' || ch == '\\') {
-      out += '\\';
-      out += static_cast<char>(ch);
-    } else if (ch < 0x20 || ch == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(ch));
-      out += buf;
-    } else {
-      out += static_cast<char>(ch);
-    }
-  }
-  return out + "\"";
-}
 
 bool is_plain_value(const Value& v) {
   switch (v.type()) {
@@ -75,7 +53,7 @@ std::string toml_text(const Value& v) {
       if (s.find_first_of(".en") == std::string::npos) s += ".0";
       return s;
     }
-    case toml::value_t::string: return quote(v.as_string().str);
+    case toml::value_t::string: return toml_quote(v.as_string().str);
     case toml::value_t::array: {
       std::string out = "[";
       for (const Value& x : v.as_array()) out += (out.size() > 1 ? ", " : "") + toml_text(x);
@@ -331,7 +309,7 @@ ScanFile parse_scan(const std::string& toml_text_in, const std::string& source) 
       r.fail("two points share the directory name " + p.name + " (values that differ only in characters not allowed "
              "in file names, or a value listed twice)");
     p.directory = (fs::path(scan.output) / p.name).string();
-    p.overrides.push_back("output.directory=" + quote(p.directory));
+    p.overrides.push_back("output.directory=" + toml_quote(p.directory));
     scan.points.push_back(std::move(p));
 
     std::size_t a = axes.size();

@@ -3,6 +3,7 @@
 // for defaults derived from other keys. The same tables drive validation, the "allowed keys" lists in
 // messages, the override parser and the resolved TOML, so adding a key is a one-line change.
 #include "io/scene_reader.hpp"
+#include "io/toml_text.hpp"
 
 #include <toml.hpp>
 
@@ -32,48 +33,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // ------------------------------------------------------------------------------------------------
 // Text of values: one spelling for messages and for the resolved scene.
 
-// Shortest decimal text that reads back to exactly x, so the resolved scene is lossless but readable;
-// fixed notation for moderate exponents and scientific otherwise, as Python's repr does.
-std::string shortest(double x) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[400];  // a fixed-notation denormal needs ~330 characters; only the exponent decides if it is used
-  auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::scientific);
-  const std::string scientific(buf, r.ptr);
-  const int exponent = std::atoi(scientific.c_str() + scientific.find('e') + 1);
-  if (exponent < -4 || exponent >= 16) return scientific;
-  r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::fixed);
-  return std::string(buf, r.ptr);
-}
 
-// As shortest(), but always TOML float syntax ("2.0", not "2"), so integers and floats stay distinct.
-std::string toml_float(double x) {
-  std::string s = shortest(x);
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-  return s;
-}
-
-std::string quote(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char ch : s) {
-    switch (ch) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      default:
-        if (ch < 0x20 || ch == 0x7f) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(ch));
-          out += buf;
-        } else {
-          out += static_cast<char>(ch);
-        }
-    }
-  }
-  return out + "\"";
-}
 
 std::string reals_text(const std::vector<double>& xs) {
   std::string out = "[";
@@ -86,7 +46,7 @@ std::string show(const Value& v) {
     case toml::value_t::boolean: return v.as_boolean() ? "true" : "false";
     case toml::value_t::integer: return std::to_string(v.as_integer());
     case toml::value_t::floating: return toml_float(v.as_floating());
-    case toml::value_t::string: return quote(v.as_string().str);
+    case toml::value_t::string: return toml_quote(v.as_string().str);
     case toml::value_t::array: {
       std::string out = "[";
       const auto& a = v.as_array();
@@ -248,7 +208,7 @@ Field<S> choice(std::string key, E S::*member, std::vector<std::pair<std::string
   f.key = key;
   f.takes_text = true;
   std::vector<std::string> quoted;
-  for (const auto& n : names) quoted.push_back(quote(n.first));
+  for (const auto& n : names) quoted.push_back(toml_quote(n.first));
   const std::string rule = "must be one of " + join(quoted, ", ");
   f.read = [key, member, names, rule](const Value& v, S& s, const Context& c) {
     if (v.is_string()) {
@@ -262,7 +222,7 @@ Field<S> choice(std::string key, E S::*member, std::vector<std::pair<std::string
   };
   f.write = [member, names](const S& s) {
     for (const auto& [name, e] : names)
-      if (e == s.*member) return quote(name);
+      if (e == s.*member) return toml_quote(name);
     return std::string("\"?\"");  // unreachable: every enumerator is listed
   };
   return f;
@@ -278,7 +238,7 @@ Field<S> text(std::string key, std::string S::*member, bool non_empty) {
     if (non_empty && v.as_string().str.empty()) c.fail(key, show(v), "must be a non-empty string");
     s.*member = v.as_string().str;
   };
-  f.write = [member](const S& s) { return quote(s.*member); };
+  f.write = [member](const S& s) { return toml_quote(s.*member); };
   return f;
 }
 
@@ -466,7 +426,7 @@ Schema<ParticlesSection> particles_schema() {
         c.fail("neither particles.count nor particles.box given: give one of them");
     } else {
       if (!has_box)
-        c.fail(c.describe("configuration", quote(p.configuration)) +
+        c.fail(c.describe("configuration", toml_quote(p.configuration)) +
                ": particles.box must be given with a configuration file");
       // A path in the file is relative to the file; one typed on the command line, to where it was typed.
       // Stored absolute so that the resolved scene means the same wherever it is read from.
@@ -623,12 +583,12 @@ Schema<SolverSection> solver_schema() {
     // Whether PETSc knows a type is for PETSc to say (when the solver is made); here only the spelling.
     for (const auto& [key, name] : {std::pair<std::string, const std::string*>{"ksp", &v.ksp}, {"pc", &v.pc}})
       if (!std::all_of(name->begin(), name->end(), [](unsigned char ch) { return std::isalnum(ch) || ch == '_'; }))
-        c.fail(key, quote(*name), "must be a PETSc type name (letters, digits, '_'), e.g. \"cg\" or \"icc\"");
+        c.fail(key, toml_quote(*name), "must be a PETSc type name (letters, digits, '_'), e.g. \"cg\" or \"icc\"");
     // PETSc silently skips text before the first option, so a missing dash would go unnoticed.
     const std::string options = trim(v.petsc_options);
     if (!options.empty() && !(options.size() > 1 && options[0] == '-' &&
                               (std::isalpha(static_cast<unsigned char>(options[1])) || options[1] == '-')))
-      c.fail("petsc_options", quote(v.petsc_options),
+      c.fail("petsc_options", toml_quote(v.petsc_options),
              "must be PETSc options, each starting with '-', e.g. \"-ksp_monitor -pc_factor_levels 1\"");
     // The run stops on any solve whose residual exceeds residual_limit, so a looser rtol could never pass.
     if (v.backend == SolverBackend::petsc && v.rtol > v.residual_limit)
