@@ -1,6 +1,6 @@
 // Per-step cost by phase for N = 300, 1000, 3000 (and 10⁴) at φ = 0.57, lubrication + DLVO repulsion,
 // γ̂ = 0.1, default max displacement. Prints a table; nothing here is asserted (speed is not a test).
-//   build/stribeck_bench [N ...] [--steps K]
+//   build/stribeck_bench_engine [N ...] [--steps K]
 #include <sys/resource.h>
 
 #include <chrono>
