@@ -114,10 +114,8 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
       frames = read_position_frames(previous, static_cast<std::size_t>(schedule.snapshots));
     }
     out.emplace(outcome.results_file, kVersion);
-    double solid = 0;
-    for (double a : config.radii) solid += 4.0 / 3.0 * 3.14159265358979323846 * a * a * a;
     out->write_parameters(scene.resolved_toml, {{"N", double(config.radii.size())},
-                                                {"phi", solid / (config.box.x() * config.box.y() * config.box.z())},
+                                                {"phi", volume_fraction(config)},
                                                 {"shear_rate", scene.flow.shear_rate}});
     out->write_box(config.box);
     out->write_radius(config.radii);

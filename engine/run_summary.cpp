@@ -4,6 +4,7 @@
 
 #include "engine/block_average.hpp"
 #include "engine/microstructure.hpp"
+#include "geometry/configuration_generator.hpp"
 
 namespace stribeck {
 
@@ -25,9 +26,7 @@ nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const Obs
   j["resumed_from_checkpoint"] = outcome.resumed;
   if (!outcome.completed) j["message"] = outcome.message;
   j["N"] = sim.positions().size();
-  double solid = 0;
-  for (double a : sim.radii()) solid += 4.0 / 3.0 * 3.14159265358979323846 * a * a * a;
-  j["phi"] = solid / sim.box().volume();
+  j["phi"] = volume_fraction(Configuration{sim.box().lengths(), sim.positions(), sim.radii()});
   const Vec3& L = sim.box().lengths();
   j["box"] = {L.x(), L.y(), L.z()};
   j["shear_rate"] = scene.flow.shear_rate;
