@@ -225,3 +225,44 @@ TEST_CASE("lubrication dissipates: (V'+V_E)·R(V'+V_E) >= 0 every step of a φ =
     CHECK(power > 0);
   }
 }
+
+TEST_CASE("a sliding contact's cone stiffness is the derivative of the return-mapped force", "[contact][friction][implicit]") {
+  // The force the step ends with is k_t ξ' after advance() (ξ' = ξ + dt w, rescaled onto the cone); the
+  // implicit scheme predicts F + dt k (I - t̂t̂) w from evaluate(). Their derivatives in w must agree
+  // (central difference, error O(ε²)), and along t̂ a further forward slip changes nothing.
+  AsperityContactParameters p;
+  p.friction.law = FrictionLawKind::constant;
+  p.friction.mu = 0.5;
+  const AsperityContact contact(p);
+  PairGeometry g;
+  g.n = Vec3(1, 0, 0);
+  g.h = 0.006;
+  g.r = 2.006;
+  g.d = g.r * g.n;
+  const double dt = 1e-3;
+  ContactHistory start;
+  start.in_contact = true;
+  start.sliding = true;
+  start.spring = Vec3(0, 3.0, 4.0);  // far outside the cone: evaluate rescales it onto μF_n/k_t
+  const PairResponse r = contact.evaluate(g, PairKinematics{}, dt, start);
+  REQUIRE(start.sliding);
+  const Vec3 t = r.sliding_direction;
+  REQUIRE(t.norm() == Approx(1.0).epsilon(1e-14));
+  CHECK(r.tangential_force.norm() == Approx(0.5 * r.normal_force).epsilon(1e-12));
+  CHECK(r.tangential_stiffness == Approx(p.kt).epsilon(1e-12));
+
+  auto end_force = [&](const Vec3& w) {
+    ContactHistory h = start;
+    PairKinematics k;
+    k.tangential = w;
+    contact.advance(g, k, dt, r, h);
+    return Vec3(p.kt * h.spring);
+  };
+  const double eps = 1e-4 * r.tangential_force.norm() / (p.kt * dt);  // a slip far below the cone radius
+  const Vec3 across = g.n.cross(t);
+  const Vec3 derivative = (end_force(eps * across) - end_force(-eps * across)) / (2 * eps);
+  const Vec3 predicted = dt * r.tangential_stiffness * (across - t * t.dot(across));
+  CHECK((derivative - predicted).norm() <= 1e-6 * predicted.norm());
+  const Vec3 forward = (end_force(eps * t) - r.tangential_force) / eps;
+  CHECK(forward.norm() <= 1e-9 * predicted.norm());
+}
