@@ -5,25 +5,6 @@
 
 namespace stribeck {
 
-namespace {
-// The tangential stiffness k_t Sᵀ P S of a pair, with P = I for a sticking spring and I - t̂t̂ across the slip
-// direction t̂ of a sliding contact (the Coulomb cone's tangent, PairResponse::sliding_direction).
-Mat3 tangential_projector(const PairResponse& r) {
-  return Mat3::Identity() - r.sliding_direction * r.sliding_direction.transpose();
-}
-
-Matrix12 tangential_stiffness_block(const PairGeometry& g, const PairResponse& r) {
-  const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
-  return r.tangential_stiffness * S.transpose() * tangential_projector(r) * S;
-}
-
-// dt K_t v for a pair velocity v (12).
-Vector12 tangential_stiffness_force(const PairGeometry& g, const PairResponse& r, double dt, const Vector12& v) {
-  const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
-  return dt * r.tangential_stiffness * S.transpose() * (tangential_projector(r) * (S * v));
-}
-}  // namespace
-
 Assembler::Assembler(std::vector<const PairInteraction*> components) : components_(std::move(components)) {
   for (const auto* c : components_) any_history_ = any_history_ || c->has_history();
   responses_.resize(components_.size());
@@ -137,7 +118,10 @@ void Assembler::build_system(const std::vector<double>& radii, const Eigen::Vect
         const Vector12 b = normal_operator(g.n);
         block.noalias() += params_.dt * r.normal_stiffness * b * b.transpose();
       }
-      if (r.tangential_stiffness > 0) block.noalias() += params_.dt * tangential_stiffness_block(g, r);
+      if (r.tangential_stiffness > 0) {
+        const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
+        block.noalias() += params_.dt * r.tangential_stiffness * S.transpose() * S;
+      }
     }
     if (block_used) pattern_.add_pair(static_cast<int>(p), block);
   }
@@ -163,7 +147,10 @@ Eigen::VectorXd Assembler::rhs_at(double shear_rate, const Eigen::VectorXd* exte
         const Vector12 b = normal_operator(g.n);
         force -= params_.dt * r.normal_stiffness * b * b.dot(v_aff);
       }
-      if (r.tangential_stiffness > 0) force -= tangential_stiffness_force(g, r, params_.dt, v_aff);
+      if (r.tangential_stiffness > 0) {
+        const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
+        force -= params_.dt * r.tangential_stiffness * S.transpose() * (S * v_aff);
+      }
     }
     if (!used) continue;
     rhs.segment<6>(6 * g.i) += force.head<6>();
@@ -189,7 +176,10 @@ Vector12 Assembler::end_of_step_force(std::size_t c, std::size_t p, const Eigen:
     const Vector12 b = normal_operator(g.n);
     f -= params_.dt * r.normal_stiffness * b * b.dot(vt);
   }
-  if (tangential && r.tangential_stiffness > 0) f -= tangential_stiffness_force(g, r, params_.dt, vt);
+  if (tangential && r.tangential_stiffness > 0) {
+    const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
+    f -= params_.dt * r.tangential_stiffness * S.transpose() * (S * vt);
+  }
   return f;
 }
 

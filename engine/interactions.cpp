@@ -44,7 +44,6 @@ AsperityContactParameters contact_parameters(const ContactSection& s) {
   p.friction.mu_max = s.mu_max;
   p.friction.log_a = s.log_a;
   p.friction.log_b = s.log_b;
-  p.implicit_cone = s.sliding == SlidingTreatment::cone;
   return p;
 }
 }  // namespace

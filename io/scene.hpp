@@ -63,9 +63,6 @@ struct VanDerWaalsSection {
 
 enum class NormalLaw { hertz, linear };
 enum class FrictionLaw { none, constant, log_decay, brizmer, exponential };
-// How a sliding contact enters the implicit solve: "explicit" applies μF_n along the slip direction only
-// (DESIGN §5 as written); "cone" adds the Coulomb cone's tangent stiffness across the slip direction.
-enum class SlidingTreatment { explicit_, cone };
 
 struct ContactSection {
   NormalLaw normal = NormalLaw::hertz;
@@ -79,7 +76,6 @@ struct ContactSection {
   double mu_max = 1.0;
   double log_a = 1.0 / 3.0;
   double log_b = -0.2;
-  SlidingTreatment sliding = SlidingTreatment::cone;
   int fixed_point_passes = 0;     // extra re-assemblies while contacts change stick/slip state
   int newton_iterations = 0;      // extra re-linearisations about the end-of-step state
   double newton_tolerance = 1e-6;

@@ -44,14 +44,7 @@ PairResponse AsperityContact::evaluate(const PairGeometry& g, const PairKinemati
   if (history.sliding) {
     // Sliding: the full Coulomb force along the spring, explicit (DESIGN §5 return mapping).
     const double length = history.spring.norm();
-    if (length > 0) {
-      r.tangential_force = history.spring * (limit / length);
-      if (p_.implicit_cone) {
-        // d/dξ of limit·ξ/|ξ| is (limit/|ξ|)(I - t̂t̂); after the return mapping limit/|ξ| = k_t.
-        r.tangential_stiffness = limit / length;
-        r.sliding_direction = history.spring / length;
-      }
-    }
+    if (length > 0) r.tangential_force = history.spring * (limit / length);
   } else {
     r.tangential_force = p_.kt * history.spring;
     r.tangential_stiffness = p_.kt;

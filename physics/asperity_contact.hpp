@@ -12,9 +12,6 @@ struct AsperityContactParameters {
   double asperity_height = 0.01;  // h_r: contact for h <= h_r, deformation δ = h_r - h
   double kt = 2e6;                // tangential spring stiffness
   FrictionParameters friction;
-  // Sliding contacts: false applies μF_n along the slip direction explicitly (DESIGN §5 as written); true adds
-  // the Coulomb cone's tangent stiffness across the slip direction (see PairResponse::sliding_direction).
-  bool implicit_cone = true;
 };
 
 class AsperityContact final : public PairInteraction {

@@ -44,10 +44,6 @@ struct PairResponse {
   double normal_stiffness = 0;   // dF/dδ >= 0, treated implicitly (0 = explicit)
   Vec3 tangential_force{0, 0, 0};  // on i (j gets the opposite); torques follow DESIGN §4
   double tangential_stiffness = 0; // k_t >= 0 for a sticking spring, treated implicitly
-  // Unit slip direction of a sliding contact, zero otherwise. When set, the tangential stiffness acts only
-  // across it, k_t (I - t̂t̂): the tangent of the Coulomb cone, which turns the force with the slip but keeps
-  // its magnitude μF_n along t̂ explicit.
-  Vec3 sliding_direction{0, 0, 0};
   bool has_resistance = false;
   LubricationScalars resistance;
   bool active() const {
