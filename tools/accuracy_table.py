@@ -87,7 +87,7 @@ def main(out, png=None):
         err = math.hypot(e["error"], ref["error"]) / ref["mean"]
         paired = paired_error(out, refs[0], label, runs[refs[0]]["steady_from"], ref["mean"])
         paired_text = "–" if paired is None else f"{100 * paired:.1f} %"
-        points.append((label, abs(diff), seconds))
+        points.append((label, diff, paired if paired is not None else err, seconds))
         print(f"| {label} | completed | {e['mean']:.4g} ± {e['error']:.2g} | {100 * diff:+.1f} % | {100 * err:.1f} % | {paired_text} | "
               f"{d['steps_per_unit_strain']:.0f} | {seconds:.1f} | {d.get('newton_iterations', 0)} | "
               f"{d.get('fixed_point_passes', 0)} |")
@@ -95,14 +95,17 @@ def main(out, png=None):
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(6, 4))
-        for label, diff, seconds in points:
-            ax.scatter(seconds, max(diff, 1e-4), color="C3" if label.startswith("explicit") else "C0")
-            ax.annotate(label, (seconds, max(diff, 1e-4)), fontsize=7)
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        ax.axhspan(-3, 3, color="0.9", label="±3 % of the reference")
+        for label, diff, error, seconds in points:
+            colour = "C3" if label.startswith("explicit") else ("k" if label.startswith("ref") else "C0")
+            ax.errorbar(seconds, 100 * diff, yerr=100 * error, fmt="o", color=colour, capsize=2)
+            ax.annotate(label, (seconds, 100 * diff), fontsize=7, xytext=(3, 3), textcoords="offset points")
         ax.set_xscale("log")
-        ax.set_yscale("log")
         ax.set_xlabel("wall seconds per unit strain")
-        ax.set_ylabel(r"$|\eta_r - \eta_r^{ref}| / \eta_r^{ref}$")
+        ax.set_ylabel(r"$(\eta_r - \eta_r^{ref}) / \eta_r^{ref}$  [%]")
+        ax.set_title("error bars: paired error (combined where unpaired); red: explicit scheme", fontsize=8)
+        ax.legend(fontsize=7, loc="upper right")
         fig.tight_layout()
         fig.savefig(png, dpi=120)
         print(f"\n{png}")

@@ -1,0 +1,50 @@
+#!/usr/bin/python3
+"""Accuracy against wall time over independent seeds: each DIR is one accuracy sweep (tools/accuracy_sweep.sh)
+of the same scene and rate started from a different configuration (particles.seed). Where single runs
+decorrelate within a strain unit, seed-to-seed scatter is the honest error of a difference.
+
+    tools/accuracy_ensemble.py DIR [DIR ...]
+
+For every setting run in all DIRs: η_r averaged over the seeds (± standard error over seeds), and its
+difference from the ref_* setting, taken seed by seed and then averaged (± standard error over seeds).
+"""
+import math
+import os
+import statistics
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from accuracy_table import load  # noqa: E402
+
+
+def mean_and_error(values):
+    m = statistics.fmean(values)
+    return m, (statistics.stdev(values) / math.sqrt(len(values)) if len(values) > 1 else float("nan"))
+
+
+def main(dirs):
+    sweeps = [load(d) for d in dirs]
+    completed = [{k: v for k, v in s.items() if v["status"] == "completed"} for s in sweeps]
+    labels = sorted(set.intersection(*(set(c) for c in completed)), key=lambda k: (not k.startswith("ref"), k))
+    refs = [k for k in labels if k.startswith("ref")]
+    if not refs:
+        sys.exit("no ref_* setting completed in every directory")
+    ref = refs[0]
+    print(f"{len(dirs)} seeds, reference {ref}\n")
+    print("| setting | η_r (mean over seeds) | difference from reference | s/strain | fixed-point passes per step |")
+    print("|---|---|---|---|---|")
+    for label in labels:
+        etas = [c[label]["averages"]["eta_r/total"]["mean"] for c in completed]
+        diffs = [(c[label]["averages"]["eta_r/total"]["mean"] - c[ref]["averages"]["eta_r/total"]["mean"])
+                 / c[ref]["averages"]["eta_r/total"]["mean"] for c in completed]
+        seconds = statistics.fmean(c[label]["seconds"]["wall"] / c[label]["strain"] for c in completed)
+        passes = statistics.fmean(c[label].get("fixed_point_passes", 0) / max(c[label]["steps"], 1) for c in completed)
+        eta, eta_err = mean_and_error(etas)
+        diff, diff_err = mean_and_error(diffs)
+        print(f"| {label} | {eta:.4g} ± {eta_err:.2g} | {100 * diff:+.1f} ± {100 * diff_err:.1f} % | {seconds:.1f} | {passes:.2f} |")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    main(sys.argv[1:])
