@@ -5,8 +5,8 @@ decorrelate within a strain unit, seed-to-seed scatter is the honest error of a 
 
     tools/accuracy_ensemble.py DIR [DIR ...]
 
-For every setting run in all DIRs: η_r averaged over the seeds (± standard error over seeds), and its
-difference from the ref_* setting, taken seed by seed and then averaged (± standard error over seeds).
+For every setting: η_r averaged over the seeds where it and the ref_* setting both completed (± standard
+error over seeds), and its difference from ref_*, taken seed by seed and then averaged (± standard error).
 """
 import math
 import os
@@ -25,23 +25,28 @@ def mean_and_error(values):
 def main(dirs):
     sweeps = [load(d) for d in dirs]
     completed = [{k: v for k, v in s.items() if v["status"] == "completed"} for s in sweeps]
-    labels = sorted(set.intersection(*(set(c) for c in completed)), key=lambda k: (not k.startswith("ref"), k))
+    labels = sorted(set.union(*(set(c) for c in completed)), key=lambda k: (not k.startswith("ref"), k))
     refs = [k for k in labels if k.startswith("ref")]
     if not refs:
-        sys.exit("no ref_* setting completed in every directory")
+        sys.exit("no ref_* setting completed")
     ref = refs[0]
-    print(f"{len(dirs)} seeds, reference {ref}\n")
-    print("| setting | η_r (mean over seeds) | difference from reference | s/strain | fixed-point passes per step |")
-    print("|---|---|---|---|---|")
+    print(f"{len(dirs)} directories, reference {ref}\n")
+    print("| setting | seeds | η_r (mean over seeds) | difference from reference | s/strain | fixed-point passes per step |")
+    print("|---|---|---|---|---|---|")
     for label in labels:
-        etas = [c[label]["averages"]["eta_r/total"]["mean"] for c in completed]
+        # Only seeds where both this setting and the reference completed: a difference is taken seed by seed.
+        runs = [c for c in completed if label in c and ref in c]
+        if not runs:
+            continue
+        etas = [c[label]["averages"]["eta_r/total"]["mean"] for c in runs]
         diffs = [(c[label]["averages"]["eta_r/total"]["mean"] - c[ref]["averages"]["eta_r/total"]["mean"])
-                 / c[ref]["averages"]["eta_r/total"]["mean"] for c in completed]
-        seconds = statistics.fmean(c[label]["seconds"]["wall"] / c[label]["strain"] for c in completed)
-        passes = statistics.fmean(c[label].get("fixed_point_passes", 0) / max(c[label]["steps"], 1) for c in completed)
+                 / c[ref]["averages"]["eta_r/total"]["mean"] for c in runs]
+        seconds = statistics.fmean(c[label]["seconds"]["wall"] / c[label]["strain"] for c in runs)
+        passes = statistics.fmean(c[label].get("fixed_point_passes", 0) / max(c[label]["steps"], 1) for c in runs)
         eta, eta_err = mean_and_error(etas)
         diff, diff_err = mean_and_error(diffs)
-        print(f"| {label} | {eta:.4g} ± {eta_err:.2g} | {100 * diff:+.1f} ± {100 * diff_err:.1f} % | {seconds:.1f} | {passes:.2f} |")
+        print(f"| {label} | {len(runs)} | {eta:.4g} ± {eta_err:.2g} | {100 * diff:+.1f} ± {100 * diff_err:.1f} % | "
+              f"{seconds:.1f} | {passes:.2f} |")
 
 
 if __name__ == "__main__":
