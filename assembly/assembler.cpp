@@ -5,6 +5,16 @@
 
 namespace stribeck {
 
+namespace {
+// A sliding contact whose μF_n follows the implicit normal force: its generalised force per unit F_n.
+bool couples_sliding(const AssemblyParameters& p, const PairResponse& r) {
+  return p.implicit && r.normal_stiffness > 0 && r.tangential_per_normal.squaredNorm() > 0;
+}
+Vector12 sliding_per_normal(const PairGeometry& g, const PairResponse& r) {
+  return generalised_force(g, 0.0, r.tangential_per_normal);
+}
+}  // namespace
+
 Assembler::Assembler(std::vector<const PairInteraction*> components) : components_(std::move(components)) {
   for (const auto* c : components_) any_history_ = any_history_ || c->has_history();
   responses_.resize(components_.size());
@@ -96,6 +106,7 @@ int Assembler::relinearise(const std::vector<double>& radii, const Eigen::Vector
 void Assembler::build_system(const std::vector<double>& radii, const Eigen::VectorXd* external) {
   pattern_.zero_values();
   const int n = static_cast<int>(radii.size());
+  std::vector<Eigen::Triplet<double>> coupling;
   for (int i = 0; i < n; ++i) {
     // Stokes drag 6πη0 a = a and rotational drag 8πη0 a³ = (4/3) a³ with η0 = 1/(6π) (DESIGN §1).
     pattern_.add_diagonal(i, radii[i], 4.0 / 3.0 * radii[i] * radii[i] * radii[i]);
@@ -122,9 +133,19 @@ void Assembler::build_system(const std::vector<double>& radii, const Eigen::Vect
         const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
         block.noalias() += params_.dt * r.tangential_stiffness * S.transpose() * S;
       }
+      if (couples_sliding(params_, r)) {
+        const Vector12 t = params_.dt * r.normal_stiffness * sliding_per_normal(g, r);
+        const int base[2] = {6 * g.i, 6 * g.j};
+        for (int row = 0; row < 12; ++row)
+          for (int side = 0; side < 2; ++side)  // b = (-n, 0, n, 0): translations only
+            for (int k = 0; k < 3; ++k)
+              coupling.emplace_back(base[row / 6] + row % 6, base[side] + k, t(row) * (side ? g.n(k) : -g.n(k)));
+      }
     }
     if (block_used) pattern_.add_pair(static_cast<int>(p), block);
   }
+  coupling_.resize(6 * n, 6 * n);
+  coupling_.setFromTriplets(coupling.begin(), coupling.end());
   rhs_ = rhs_at(params_.shear_rate, external);
 }
 
@@ -151,6 +172,8 @@ Eigen::VectorXd Assembler::rhs_at(double shear_rate, const Eigen::VectorXd* exte
         const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
         force -= params_.dt * r.tangential_stiffness * S.transpose() * (S * v_aff);
       }
+      if (couples_sliding(params_, r))
+        force -= params_.dt * r.normal_stiffness * normal_operator(g.n).dot(v_aff) * sliding_per_normal(g, r);
     }
     if (!used) continue;
     rhs.segment<6>(6 * g.i) += force.head<6>();
@@ -180,6 +203,8 @@ Vector12 Assembler::end_of_step_force(std::size_t c, std::size_t p, const Eigen:
     const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
     f -= params_.dt * r.tangential_stiffness * S.transpose() * (S * vt);
   }
+  if (tangential && couples_sliding(params_, r))
+    f -= params_.dt * r.normal_stiffness * normal_operator(g.n).dot(vt) * sliding_per_normal(g, r);
   return f;
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCore>
 #include <vector>
 
 #include "assembly/block_pattern.hpp"
@@ -39,6 +40,12 @@ class Assembler {
   void set_shear_rate(double rate) { params_.shear_rate = rate; }
 
   const SymmetricCsc& matrix() const { return pattern_.matrix(); }
+  // The non-symmetric rest of the system: dt k'_n (T μŝ) bᵀ for every sliding contact whose Coulomb force
+  // follows the implicit normal force (contact.sliding = "implicit"). The full system is matrix() + coupling();
+  // without implicit sliding it has no entries.
+  using CouplingMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+  const CouplingMatrix& coupling() const { return coupling_; }
+  bool has_coupling() const { return coupling_.nonZeros() > 0; }
   const Eigen::VectorXd& rhs() const { return rhs_; }
 
   // Contact histories: keep the start-of-step springs so a fixed-point pass can redo the step with the
@@ -73,6 +80,7 @@ class Assembler {
   std::vector<std::vector<PairResponse>> responses_;  // [component][pair]
   std::vector<ContactHistory> histories_, start_histories_;
   Eigen::VectorXd rhs_;
+  CouplingMatrix coupling_;
   AssemblyParameters params_;
 };
 

@@ -54,6 +54,7 @@ void ObservableRecorder::add_step(const Simulation& sim, const StepReport& repor
   accumulate("shear_rate", rate, w);
   // Solver cost per step, unweighted: a mean over steps, not over time.
   solver_sums_["solver/iterations"] += report.solve.iterations;
+  if (report.solve.outer_iterations > 0) solver_sums_["solver/outer_iterations"] += report.solve.outer_iterations;
   solver_sums_["solver/seconds_per_step"] +=
       report.solve.seconds_analysis + report.solve.seconds_factorization + report.solve.seconds_solve;
   weight_ += w;
@@ -64,6 +65,7 @@ void ObservableRecorder::add_step(const Simulation& sim, const StepReport& repor
   if (report.fixed_point_passes > 0) ++steps_with_passes_;
   step_retries_ += report.retries;
   newton_iterations_ += report.newton_iterations;
+  outer_iterations_ += report.solve.outer_iterations;
   if (report.newton_iterations > 0) ++steps_with_newton_;
   if (report.solve.fell_back) ++fallbacks_;
 }
@@ -109,7 +111,8 @@ void ObservableRecorder::save(ArchiveWriter& out) const {
   out.put(steps_);
   out.put(times_);
   out.put(series_);
-  for (long v : {fixed_point_passes_, fallbacks_, steps_with_passes_, step_retries_, newton_iterations_, steps_with_newton_})
+  for (long v : {fixed_point_passes_, fallbacks_, steps_with_passes_, step_retries_, newton_iterations_, steps_with_newton_,
+                 outer_iterations_})
     out.put(std::int64_t(v));
   out.put(max_residual_);
 }
@@ -129,7 +132,7 @@ void ObservableRecorder::restore(ArchiveReader& in) {
   times_ = in.get_doubles();
   series_ = in.get_vector_map();
   for (long* v : {&fixed_point_passes_, &fallbacks_, &steps_with_passes_, &step_retries_, &newton_iterations_,
-                  &steps_with_newton_})
+                  &steps_with_newton_, &outer_iterations_})
     *v = in.get_int();
   max_residual_ = in.get_double();
 }

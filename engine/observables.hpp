@@ -39,6 +39,7 @@ class ObservableRecorder {
   long step_retries() const { return step_retries_; }
   long newton_iterations() const { return newton_iterations_; }
   long steps_with_newton() const { return steps_with_newton_; }
+  long outer_iterations() const { return outer_iterations_; }
   double max_residual() const { return max_residual_; }
   long fallbacks() const { return fallbacks_; }
 
@@ -58,6 +59,7 @@ class ObservableRecorder {
   long steps_with_passes_ = 0;
   long step_retries_ = 0;
   long newton_iterations_ = 0, steps_with_newton_ = 0;
+  long outer_iterations_ = 0;  // GMRES iterations of implicit sliding
   long fallbacks_ = 0;
   double max_residual_ = 0;
 };

@@ -58,6 +58,7 @@ nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const Obs
   j["step_retries"] = rec.step_retries();
   j["newton_iterations"] = rec.newton_iterations();
   j["steps_with_newton_iterations"] = rec.steps_with_newton();
+  j["sliding_gmres_iterations"] = rec.outer_iterations();
   nlohmann::json hist;
   for (const auto& [name, values] : rec.steady_histograms(scene.flow.steady_from)) hist[name] = values;
   hist["gap_bin_centres"] = kGapHistogram.centres();

@@ -7,6 +7,7 @@
 
 #include "engine/interactions.hpp"
 #include "engine/solver_factory.hpp"
+#include "solver/flexible_gmres.hpp"
 
 namespace stribeck {
 
@@ -61,7 +62,7 @@ void Simulation::solve_into(StepReport& report) {
   if (scene_.flow.control == FlowControl::stress) {
     solve_stress_controlled(report);
   } else {
-    report.solve = solver_->solve(assembler_->matrix(), assembler_->rhs().data(), velocity_.data());
+    report.solve = solve_system(assembler_->rhs(), velocity_, false);
   }
   seconds_.analysis += report.solve.seconds_analysis;
   seconds_.factorization += report.solve.seconds_factorization;
@@ -72,19 +73,54 @@ void Simulation::solve_into(StepReport& report) {
   }
 }
 
+// The step's linear system: the SPD matrix A alone, or with implicit sliding A + C, C the non-symmetric
+// coupling of sliding friction to the implicit normal force. A's factor (or KSP) then preconditions flexible
+// GMRES, so one factorization still serves the step; the residual reported is that of A + C.
+SolveStats Simulation::solve_system(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool same_matrix) {
+  const SymmetricCsc& A = assembler_->matrix();
+  SolveStats stats = same_matrix ? solver_->solve_again(A, b.data(), x.data()) : solver_->solve(A, b.data(), x.data());
+  if (!assembler_->has_coupling()) return stats;
+  const Assembler::CouplingMatrix& C = assembler_->coupling();
+  const LinearMap apply = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) {
+    A.multiply(in.data(), out.data());
+    out.noalias() += C * in;
+  };
+  const LinearMap precondition = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) {
+    out.setZero();
+    const SolveStats inner = solver_->solve_again(A, in.data(), out.data());
+    stats.seconds_solve += inner.seconds_solve;
+    stats.iterations += inner.iterations;
+  };
+  // A tenth of the divergence limit, so that a converged solve never trips check_step.
+  const GmresResult g = flexible_gmres(apply, precondition, b, x, 0.1 * scene_.solver.residual_limit, kMaxGmresIterations);
+  stats.outer_iterations += g.iterations;
+  stats.relative_residual = g.relative_residual;
+  return stats;
+}
+
+double Simulation::system_residual(const Eigen::VectorXd& b, const Eigen::VectorXd& x) const {
+  const SymmetricCsc& A = assembler_->matrix();
+  if (!assembler_->has_coupling()) return relative_residual(A, b.data(), x.data());
+  Eigen::VectorXd r(b.size());
+  A.multiply(x.data(), r.data());
+  r.noalias() += assembler_->coupling() * x;
+  const double bn = b.norm();
+  return bn > 0 ? (b - r).norm() / bn : (b - r).norm();
+}
+
 // Under stress control the rate is an unknown too. The right-hand side is affine in γ̇ and the matrix does
 // not depend on it, so V'(γ̇) = V0 + γ̇ V1 from one factorization and two solves; the end-of-step stress is
 // then affine in γ̇ as well, and the target fixes γ̇ exactly (to round-off) every step.
 void Simulation::solve_stress_controlled(StepReport& report) {
-  const SymmetricCsc& A = assembler_->matrix();
   const Eigen::VectorXd* external = external_.size() ? &external_ : nullptr;
   const Eigen::VectorXd b0 = assembler_->rhs_at(0.0, external);
   const Eigen::VectorXd b1 = assembler_->rhs_at(1.0, external) - b0;
   Eigen::VectorXd v0 = velocity_, v1 = Eigen::VectorXd::Zero(velocity_.size());
-  report.solve = solver_->solve(A, b0.data(), v0.data());
-  const SolveStats second = solver_->solve_again(A, b1.data(), v1.data());
+  report.solve = solve_system(b0, v0, false);
+  const SolveStats second = solve_system(b1, v1, true);
   report.solve.seconds_solve += second.seconds_solve;
   report.solve.iterations += second.iterations;
+  report.solve.outer_iterations += second.outer_iterations;
   assembler_->set_shear_rate(0.0);
   const double sigma0 = compute_stress(*assembler_, v0, box_.volume(), 0.0).total()(0, 1);
   assembler_->set_shear_rate(1.0);
@@ -94,7 +130,7 @@ void Simulation::solve_stress_controlled(StepReport& report) {
   assembler_->set_shear_rate(shear_rate_);
   velocity_ = v0 + shear_rate_ * v1;
   const Eigen::VectorXd b = b0 + shear_rate_ * b1;
-  report.solve.relative_residual = relative_residual(A, b.data(), velocity_.data());
+  report.solve.relative_residual = system_residual(b, velocity_);
 }
 
 void Simulation::newton(StepReport& report, const Eigen::VectorXd* external) {

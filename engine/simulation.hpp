@@ -51,6 +51,8 @@ class Simulation {
   // Adaptive steps are redone when the solved motion exceeds max_displacement by more than this factor.
   static constexpr double kRetryFactor = 2.0;
   static constexpr int kMaxRetries = 4;
+  // GMRES iterations allowed for one implicit-sliding system before the step is declared divergent.
+  static constexpr int kMaxGmresIterations = 300;
 
   const LeesEdwardsBox& box() const { return box_; }
   const std::vector<Vec3>& positions() const { return x_; }
@@ -87,6 +89,8 @@ class Simulation {
   double fastest_velocity() const;
   void rebuild_if_needed(StepReport& report);
   void solve_into(StepReport& report);
+  SolveStats solve_system(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool same_matrix);
+  double system_residual(const Eigen::VectorXd& b, const Eigen::VectorXd& x) const;
   void check_step(const StepReport& report) const;
   void newton(StepReport& report, const Eigen::VectorXd* external);
   void solve_stress_controlled(StepReport& report);

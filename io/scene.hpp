@@ -64,6 +64,8 @@ struct VanDerWaalsSection {
 enum class NormalLaw { hertz, linear };
 enum class FrictionLaw { none, constant, log_decay, brizmer, exponential };
 
+enum class SlidingScheme { explicit_normal_force, implicit_normal_force };
+
 struct ContactSection {
   NormalLaw normal = NormalLaw::hertz;
   double kn = 1000.0;             // Hertz prefactor k_n, or linear stiffness k_n' for normal = "linear"
@@ -76,6 +78,9 @@ struct ContactSection {
   double mu_max = 1.0;
   double log_a = 1.0 / 3.0;
   double log_b = -0.2;
+  // "implicit": a sliding contact's Coulomb force μF_n follows the implicit normal force within the step
+  // (a non-symmetric coupling, solved by GMRES on the factor of the SPD matrix); "explicit": μF_n at x^n.
+  SlidingScheme sliding = SlidingScheme::explicit_normal_force;
   int fixed_point_passes = 0;     // extra re-assemblies while contacts change stick/slip state
   int newton_iterations = 0;      // extra re-linearisations about the end-of-step state
   double newton_tolerance = 1e-6;

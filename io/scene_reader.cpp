@@ -542,6 +542,8 @@ Schema<ContactSection> contact_schema() {
       real("mu_max", &K::mu_max, at_least(0)),
       real("log_a", &K::log_a, any_real()),
       real("log_b", &K::log_b, any_real()),
+      choice("sliding", &K::sliding,
+             {{"explicit", SlidingScheme::explicit_normal_force}, {"implicit", SlidingScheme::implicit_normal_force}}),
       integer("fixed_point_passes", &K::fixed_point_passes, 0),
       integer("newton_iterations", &K::newton_iterations, 0),
       real("newton_tolerance", &K::newton_tolerance, above(0)),

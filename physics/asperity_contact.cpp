@@ -44,7 +44,10 @@ PairResponse AsperityContact::evaluate(const PairGeometry& g, const PairKinemati
   if (history.sliding) {
     // Sliding: the full Coulomb force along the spring, explicit (DESIGN §5 return mapping).
     const double length = history.spring.norm();
-    if (length > 0) r.tangential_force = history.spring * (limit / length);
+    if (length > 0) {
+      r.tangential_force = history.spring * (limit / length);
+      if (p_.implicit_sliding) r.tangential_per_normal = history.spring * (history.mu / length);
+    }
   } else {
     r.tangential_force = p_.kt * history.spring;
     r.tangential_stiffness = p_.kt;

@@ -11,6 +11,8 @@ struct AsperityContactParameters {
   NormalContactParameters normal;
   double asperity_height = 0.01;  // h_r: contact for h <= h_r, deformation δ = h_r - h
   double kt = 2e6;                // tangential spring stiffness
+  // Sliding contacts report dF_t/dF_n so that their Coulomb force can follow the implicit normal force.
+  bool implicit_sliding = false;
   FrictionParameters friction;
 };
 

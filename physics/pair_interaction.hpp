@@ -44,6 +44,9 @@ struct PairResponse {
   double normal_stiffness = 0;   // dF/dδ >= 0, treated implicitly (0 = explicit)
   Vec3 tangential_force{0, 0, 0};  // on i (j gets the opposite); torques follow DESIGN §4
   double tangential_stiffness = 0; // k_t >= 0 for a sticking spring, treated implicitly
+  // A sliding contact's dF_t/dF_n (μ along the slip): with it the Coulomb force is μ times the end-of-step
+  // normal force, F_t - dt k'_n (b·V) μŝ, a non-symmetric coupling the assembler keeps outside the SPD matrix.
+  Vec3 tangential_per_normal{0, 0, 0};
   bool has_resistance = false;
   LubricationScalars resistance;
   bool active() const {

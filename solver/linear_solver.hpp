@@ -12,6 +12,7 @@ struct SolveStats {
   bool analyzed = false;       // symbolic analysis redone this call
   bool fell_back = false;      // supernodal factorization failed, simplicial used
   int iterations = 0;          // iterative backends
+  int outer_iterations = 0;    // GMRES around this solver, for a non-symmetric system (implicit sliding)
   double relative_residual = 0;  // |b - A x| / |b|, measured, not estimated
   double seconds_analysis = 0;
   double seconds_factorization = 0;
