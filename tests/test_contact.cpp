@@ -6,25 +6,11 @@
 #include "test_support.hpp"
 
 using namespace stribeck;
+using testing::contact_index;
+using testing::contact_scene;
+using testing::two_spheres;
 
 namespace {
-
-Scene contact_scene(FrictionLaw law, double mu = 0.5) {
-  Scene s;
-  s.lubrication = LubricationSection{};
-  s.contact = ContactSection{};
-  s.contact->friction = law;
-  s.contact->mu = mu;
-  return s;
-}
-
-std::size_t contact_index(const Simulation& sim) {
-  const auto& c = sim.assembler().components();
-  for (std::size_t k = 0; k < c.size(); ++k)
-    if (c[k]->name() == "contact") return k;
-  FAIL("no contact component");
-  return 0;
-}
 
 // Steps until the gap stops changing (or `max_steps`); returns the last gap.
 double settle(Simulation& sim, int max_steps) {
@@ -36,14 +22,6 @@ double settle(Simulation& sim, int max_steps) {
     previous = gap;
   }
   return gap;
-}
-
-Configuration two_spheres(double gap) {
-  Configuration c;
-  c.box = Vec3(40, 40, 40);
-  c.positions = {Vec3(10, 20, 20), Vec3(12 + gap, 20, 20)};
-  c.radii = {1.0, 1.0};
-  return c;
 }
 
 double cap_of(double mu, double normal_load) { return mu * normal_load; }

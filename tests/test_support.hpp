@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 #include <Eigen/Eigenvalues>
 #include <string>
@@ -102,5 +103,32 @@ struct AssembledSystem {
     assembler->assemble(p, config.radii, previous, nullptr);
   }
 };
+
+// Lubrication and an asperity contact with friction law `law`.
+inline Scene contact_scene(FrictionLaw law, double mu = 0.5) {
+  Scene s;
+  s.lubrication = LubricationSection{};
+  s.contact = ContactSection{};
+  s.contact->friction = law;
+  s.contact->mu = mu;
+  return s;
+}
+
+// Index of the asperity-contact component among the simulation's components.
+inline std::size_t contact_index(const Simulation& sim) {
+  const auto& c = sim.assembler().components();
+  for (std::size_t k = 0; k < c.size(); ++k)
+    if (c[k]->name() == "contact") return k;
+  throw std::logic_error("no contact component");
+}
+
+// Two unit spheres on the x axis with surface gap `gap`, in a box large enough to keep images away.
+inline Configuration two_spheres(double gap) {
+  Configuration c;
+  c.box = Vec3(40, 40, 40);
+  c.positions = {Vec3(10, 20, 20), Vec3(12 + gap, 20, 20)};
+  c.radii = {1.0, 1.0};
+  return c;
+}
 
 }  // namespace stribeck::testing

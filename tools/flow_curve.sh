@@ -7,6 +7,7 @@ set -uo pipefail
 scene=$1 out=$2 rates=$3
 shift 3
 bin=${STRIBECK:-build/stribeck}
+mkdir -p "$out"
 for rate in $rates; do
   dir="$out/rate_$rate"
   if [ -f "$dir/summary.json" ] && grep -q '"completed"' "$dir/summary.json"; then continue; fi

@@ -1,0 +1,150 @@
+// Implicit sliding (contact.sliding = "implicit", DESIGN §5 [choice] in README): the Coulomb force of a
+// sliding contact follows the implicit normal force, a non-symmetric coupling solved by flexible GMRES
+// preconditioned with the SPD factor. Checked: the Krylov solver on a system where the fixed-point
+// iteration diverges, the force balance and the Coulomb law at the end of a coupled step, and the step it
+// allows at k_n = 1e5 against explicit μF_n.
+#include <catch2/catch.hpp>
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+#include "engine/initial_configuration.hpp"
+#include "io/scene_reader.hpp"
+#include "solver/flexible_gmres.hpp"
+#include "test_support.hpp"
+
+using namespace stribeck;
+
+TEST_CASE("flexible GMRES solves SPD + rank-3 non-symmetric where the fixed point diverges", "[gmres]") {
+  const int n = 40, k = 3;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> g(0.0, 1.0);
+  auto random = [&](int rows, int cols) {
+    Eigen::MatrixXd m(rows, cols);
+    for (int i = 0; i < rows; ++i)
+      for (int j = 0; j < cols; ++j) m(i, j) = g(rng);
+    return m;
+  };
+  const Eigen::MatrixXd B = random(n, n);
+  const Eigen::MatrixXd A = B * B.transpose() + n * Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd C = 40.0 * random(n, k) * random(k, n);  // scaled so that ρ(A⁻¹C) > 1
+  const Eigen::LLT<Eigen::MatrixXd> factor(A);
+  const Eigen::VectorXd exact = random(n, 1), b = (A + C) * exact;
+  const double rho = (factor.solve(C)).eigenvalues().cwiseAbs().maxCoeff();
+  INFO("spectral radius of A⁻¹C: " << rho);
+  REQUIRE(rho > 1.5);  // Picard x ← A⁻¹(b - C x) diverges on this system
+
+  const LinearMap apply = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) { out = (A + C) * in; };
+  SECTION("with the exact factor it converges in at most rank(C) + 1 iterations") {
+    const LinearMap exact_inverse = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) { out = factor.solve(in); };
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+    const GmresResult r = flexible_gmres(apply, exact_inverse, b, x, 1e-12, 100);
+    CHECK(r.converged);
+    CHECK(r.iterations <= k + 1);
+    CHECK(r.relative_residual <= 1e-12);
+    CHECK((x - exact).norm() <= 1e-9 * exact.norm());
+  }
+  SECTION("with a preconditioner that changes every call (an inexact inner solve) it still converges") {
+    std::normal_distribution<double> noise(0.0, 1e-2);
+    const LinearMap inexact = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) {
+      out = factor.solve(in);
+      for (int i = 0; i < n; ++i) out(i) *= 1.0 + noise(rng);
+    };
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+    const GmresResult r = flexible_gmres(apply, inexact, b, x, 1e-12, 200, 10);
+    CHECK(r.converged);
+    CHECK((x - exact).norm() <= 1e-9 * exact.norm());
+  }
+}
+
+TEST_CASE("a coupled sliding step balances forces with |F_t| = μ F_n at the end of the step", "[contact][friction][gmres]") {
+  const double mu = 0.5;
+  for (SlidingScheme scheme : {SlidingScheme::implicit_normal_force, SlidingScheme::explicit_normal_force}) {
+    Scene scene = testing::contact_scene(FrictionLaw::constant, mu);
+    scene.contact->sliding = scheme;
+    scene.time.dt = 1e-3;
+    Simulation sim(scene, testing::two_spheres(0.005));
+    sim.set_shear_rate(0.0);
+    const std::size_t c = testing::contact_index(sim);
+    double worst_balance = 0, worst_coulomb = 0;
+    int sliding_steps = 0;
+    for (int step = 0; step < 150; ++step) {
+      // A squeeze that grows every step, so F_n changes within each step, and a tangential load above μF_n.
+      const double normal_load = 10.0 + 0.5 * step, tangential_load = 0.8 * normal_load;
+      Eigen::VectorXd load = Eigen::VectorXd::Zero(12);
+      // Torques as in the stick/slip test of test_contact.cpp, so the pair cannot roll instead of slipping.
+      load.segment<3>(0) = Vec3(normal_load, tangential_load, 0);
+      load.segment<3>(3) = Vec3(0, 0, tangential_load);
+      load.segment<3>(6) = Vec3(-normal_load, -tangential_load, 0);
+      load.segment<3>(9) = Vec3(0, 0, tangential_load);
+      sim.set_external_load(load);
+      const bool sliding_at_start = sim.assembler().history(0) && sim.assembler().history(0)->sliding;
+      sim.step();
+      const Assembler& a = sim.assembler();
+      const Eigen::VectorXd& v = sim.velocity();
+      // Force balance of the solved step from the end-of-step forces (an independent path from the matrix):
+      // drag a U and (4/3) a³ Ω, every component's pair force, and the load.
+      Vector12 total = load;
+      total.segment<3>(0) -= v.segment<3>(0);
+      total.segment<3>(3) -= 4.0 / 3.0 * v.segment<3>(3);
+      total.segment<3>(6) -= v.segment<3>(6);
+      total.segment<3>(9) -= 4.0 / 3.0 * v.segment<3>(9);
+      for (std::size_t k = 0; k < a.components().size(); ++k) total += a.end_of_step_force(k, 0, v);
+      worst_balance = std::max(worst_balance, total.norm() / load.norm());
+      if (!sliding_at_start) continue;
+      ++sliding_steps;
+      const Vec3 n = a.geometry(0).n;
+      const double fn = a.end_of_step_force(c, 0, v, Assembler::ForcePart::normal).segment<3>(6).dot(n);
+      const double ft = a.end_of_step_force(c, 0, v, Assembler::ForcePart::tangential).segment<3>(6).norm();
+      worst_coulomb = std::max(worst_coulomb, std::abs(ft / (mu * fn) - 1.0));
+    }
+    INFO((scheme == SlidingScheme::implicit_normal_force ? "implicit" : "explicit")
+         << " sliding: worst force imbalance " << worst_balance << ", worst | |F_t|/(μF_n) - 1 | " << worst_coulomb
+         << " over " << sliding_steps << " sliding steps");
+    REQUIRE(sliding_steps > 50);  // the contact alternates between stick and slip as the load grows
+    CHECK(worst_balance < 1e-8);
+    if (scheme == SlidingScheme::implicit_normal_force) {
+      CHECK(worst_coulomb < 1e-9);
+    } else {
+      CHECK(worst_coulomb > 1e-4);  // explicit μF_n lags the normal force by one step
+    }
+  }
+}
+
+namespace {
+// The sheared φ = 0.57 configuration of tests/data at k_n = 1e5, μ = 0.5, γ̂ = 10, fixed dt, 100 steps.
+struct StiffRun {
+  bool diverged = false;
+  std::string message;
+  double worst_overlap = 0;
+};
+
+StiffRun run_stiff_friction(const std::string& sliding, double dt) {
+  const std::string data = std::string(STRIBECK_SOURCE_DIR) + "/tests/data/phi057_kn1e5_sheared.txt";
+  const Scene scene = read_scene(std::string(STRIBECK_SOURCE_DIR) + "/cases/paper/phi057_log_decay.toml",
+                                 {"particles.configuration=" + data, "flow.shear_rate=10", "contact.kn=1e5",
+                                  "contact.friction=constant", "contact.mu=0.5", "time.dt=" + std::to_string(dt),
+                                  "contact.sliding=" + sliding, "flow.strain=1", "flow.steady_from=0"});
+  Simulation sim(scene, initial_configuration(scene));
+  StiffRun out;
+  try {
+    for (int k = 0; k < 100; ++k) out.worst_overlap = std::max(out.worst_overlap, sim.step().max_overlap);
+  } catch (const DivergenceError& e) {
+    out.diverged = true;
+    out.message = e.what();
+  }
+  return out;
+}
+}  // namespace
+
+TEST_CASE("at k_n = 1e5 implicit sliding runs at 20x the step where explicit μF_n diverges", "[contact][friction][gmres]") {
+  const StiffRun small_explicit = run_stiff_friction("explicit", 5e-6);
+  INFO("explicit, dt 5e-6: " << small_explicit.message);
+  CHECK_FALSE(small_explicit.diverged);
+  const StiffRun large_explicit = run_stiff_friction("explicit", 1e-4);
+  CHECK(large_explicit.diverged);
+  const StiffRun large_implicit = run_stiff_friction("implicit", 1e-4);
+  INFO("implicit, dt 1e-4: " << large_implicit.message << ", worst overlap " << large_implicit.worst_overlap);
+  CHECK_FALSE(large_implicit.diverged);
+  CHECK(large_implicit.worst_overlap < 0.01);
+}
