@@ -92,8 +92,10 @@ SolveStats Simulation::solve_system(const Eigen::VectorXd& b, Eigen::VectorXd& x
     stats.iterations += inner.iterations;
   };
   // A tenth of the divergence limit, so that a converged solve never trips check_step.
-  const GmresResult g = flexible_gmres(apply, precondition, b, x, 0.1 * scene_.solver.residual_limit, kMaxGmresIterations);
+  const GmresResult g = flexible_gmres(apply, precondition, b, x, 0.1 * scene_.solver.residual_limit,
+                                       kMaxGmresIterations, kGmresRestart);
   stats.outer_iterations += g.iterations;
+  stats.converged = g.converged;
   stats.relative_residual = g.relative_residual;
   return stats;
 }
@@ -121,6 +123,7 @@ void Simulation::solve_stress_controlled(StepReport& report) {
   report.solve.seconds_solve += second.seconds_solve;
   report.solve.iterations += second.iterations;
   report.solve.outer_iterations += second.outer_iterations;
+  report.solve.converged = report.solve.converged && second.converged;
   assembler_->set_shear_rate(0.0);
   const double sigma0 = compute_stress(*assembler_, v0, box_.volume(), 0.0).total()(0, 1);
   assembler_->set_shear_rate(1.0);
@@ -206,10 +209,14 @@ StepReport Simulation::step() {
 
   solve_into(report);
   // The step size came from the last step's velocities; when this step's are much larger (the first step,
-  // a new force chain) redo it at the size they call for, a few times at most.
+  // a new force chain) redo it at the size they call for, a few times at most. A coupled (implicit-sliding)
+  // system that GMRES could not solve is redone at a quarter of the step: dt scales the coupling.
   while (scene_.time.dt == 0 && report.retries < kMaxRetries) {
-    const double wanted = scene_.time.max_displacement / fastest_velocity();
-    if (report.dt <= kRetryFactor * wanted) break;
+    double wanted = scene_.time.max_displacement / fastest_velocity();
+    if (!report.solve.converged)
+      wanted = std::min(wanted, 0.25 * report.dt);
+    else if (report.dt <= kRetryFactor * wanted)
+      break;
     report.dt = params.dt = wanted;
     ++report.retries;
     t0 = Clock::now();

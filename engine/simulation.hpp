@@ -53,6 +53,7 @@ class Simulation {
   static constexpr int kMaxRetries = 4;
   // GMRES iterations allowed for one implicit-sliding system before the step is declared divergent.
   static constexpr int kMaxGmresIterations = 300;
+  static constexpr int kGmresRestart = 100;
 
   const LeesEdwardsBox& box() const { return box_; }
   const std::vector<Vec3>& positions() const { return x_; }

@@ -13,6 +13,7 @@ struct SolveStats {
   bool fell_back = false;      // supernodal factorization failed, simplicial used
   int iterations = 0;          // iterative backends
   int outer_iterations = 0;    // GMRES around this solver, for a non-symmetric system (implicit sliding)
+  bool converged = true;       // false: the outer GMRES stopped short of its tolerance
   double relative_residual = 0;  // |b - A x| / |b|, measured, not estimated
   double seconds_analysis = 0;
   double seconds_factorization = 0;

@@ -25,7 +25,11 @@ def main(results, strain, out):
     # Lees–Edwards offset of the snapshot, as a fraction of the box's x side; a fresh run starts at zero.
     shift = (strains[index] * box[1] / box[0]) % 1.0
     shift = min(shift, 1.0 - shift)
+    # Pairs across the shear boundary see their gap change by at most the offset: a few 1e-2 is within the
+    # skin and the asperity scale, more would put images into each other.
     if shift * box[0] > 0.01:
+        print(f"warning: offset {shift * box[0]:.3g} left out", file=sys.stderr)
+    if shift * box[0] > 0.05:
         sys.exit(f"{results}: the snapshot at strain {strains[index]:.6f} has a Lees–Edwards offset of "
                  f"{shift * box[0]:.3g} (mod the box); a run restarted from it begins at offset 0, so its images "
                  f"across the shear boundary would overlap. Take a snapshot where strain·Ly/Lx is an integer.")
