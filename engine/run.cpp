@@ -103,6 +103,7 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
   Schedule schedule{scene.output.sample_every, scene.output.snapshot_every, scene.output.checkpoint_every, 1};
   const bool resumed = restore_checkpoint(scene, sim, rec, schedule);
   outcome.resumed = resumed;
+  if (!resumed && !scene.particles.checkpoint.empty()) branch_from_checkpoint(scene, sim);
 
   std::optional<H5mdWriter> out;
   if (writer) {
@@ -119,7 +120,7 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
                                                 {"shear_rate", scene.flow.shear_rate}});
     out->write_box(config.box);
     out->write_radius(config.radii);
-    if (frames.empty()) frames.push_back({0, 0, 0, config.positions});
+    if (frames.empty()) frames.push_back({0, 0, 0, sim.positions()});
     for (const PositionFrame& f : frames) out->append_positions(f.step, f.time, f.strain, f.x);
     schedule.snapshots = static_cast<std::int64_t>(frames.size());
     out->write_attribute("/parameters", "solver", sim.solver_description());

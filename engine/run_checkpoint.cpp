@@ -36,4 +36,16 @@ bool restore_checkpoint(const Scene& scene, Simulation& sim, ObservableRecorder&
   return true;
 }
 
+void branch_from_checkpoint(const Scene& scene, Simulation& sim) {
+  ArchiveReader in(scene.particles.checkpoint);
+  in.get_string();  // the parent's scene: its settings give way to this one's
+  try {
+    sim.restore(in);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("particles.checkpoint = '" + scene.particles.checkpoint + "': " + e.what());
+  }
+  sim.restart_clock();
+  sim.set_shear_rate(scene.flow.shear_rate);
+}
+
 }  // namespace stribeck

@@ -20,5 +20,8 @@ struct Schedule {
 void write_checkpoint(const Scene& scene, const Simulation& sim, const ObservableRecorder& rec, const Schedule& s);
 // True when a checkpoint of this very scene was found and restored; a checkpoint of another scene throws.
 bool restore_checkpoint(const Scene& scene, Simulation& sim, ObservableRecorder& rec, Schedule& s);
+// particles.checkpoint: a new run from another run's state. The simulation is restored and its clock
+// (strain, time, steps) restarted; the recorder and the schedule start afresh, and the rate is this scene's.
+void branch_from_checkpoint(const Scene& scene, Simulation& sim);
 
 }  // namespace stribeck

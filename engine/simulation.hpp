@@ -74,6 +74,8 @@ class Simulation {
   // the pair list with its skin bookkeeping, and the contact springs.
   void save(ArchiveWriter& out) const;
   void restore(ArchiveReader& in);
+  // Strain, time and step count back to zero, the state kept: a run branched from another's checkpoint.
+  void restart_clock() { strain_ = time_ = 0; step_ = 0; analyses_ = 0; }
 
   // For tests and drivers: extra force on each particle (e.g. a load), and a flow with γ̇ = 0.
   // Generalised load (F_i, T_i) per particle, 6N long.

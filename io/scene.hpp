@@ -19,6 +19,9 @@ struct ParticlesSection {
   unsigned long seed = 1;
   double min_gap = 0.02;               // smallest surface gap of the generated configuration (DESIGN §1: 2 h_r)
   std::string configuration;           // optional file of "x y z radius" lines; box must then be given
+  // Optional checkpoint.bin of another run of the same particles: start from its state (positions,
+  // velocities, contact springs, Lees–Edwards offset) with this scene's settings; strain counts from 0 again.
+  std::string checkpoint;
 };
 
 enum class FlowControl { rate, stress };

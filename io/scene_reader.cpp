@@ -367,6 +367,16 @@ Section interaction(Schema<S> schema_value, std::optional<S> Scene::*member) {
 // ------------------------------------------------------------------------------------------------
 // The scene schema (DESIGN.md §1-§7 for meanings and defaults).
 
+// A path in the file is relative to the file; one typed on the command line, to where it was typed.
+// Stored absolute so that the resolved scene means the same wherever it is read from.
+std::string resolved_path(const std::string& given, const std::string& key, const Context& c) {
+  fs::path path(given);
+  if (path.is_relative() && !c.from_override(key)) path = c.scene_dir / path;
+  std::error_code ec;
+  const fs::path absolute = fs::absolute(path, ec);
+  return (ec ? path : absolute).lexically_normal().string();
+}
+
 Schema<ParticlesSection> particles_schema() {
   using P = ParticlesSection;
   Schema<P> s;
@@ -403,6 +413,7 @@ Schema<ParticlesSection> particles_schema() {
       integer("seed", &P::seed, 0),
       real("min_gap", &P::min_gap, at_least(0)),
       text("configuration", &P::configuration, false),
+      text("checkpoint", &P::checkpoint, false),
   };
   s.finish = [](P& p, const Context& c) {
     // Equal shares of every species, as in the paper's 50/50 mix, unless the scene says otherwise.
@@ -428,13 +439,12 @@ Schema<ParticlesSection> particles_schema() {
       if (!has_box)
         c.fail(c.describe("configuration", toml_quote(p.configuration)) +
                ": particles.box must be given with a configuration file");
-      // A path in the file is relative to the file; one typed on the command line, to where it was typed.
-      // Stored absolute so that the resolved scene means the same wherever it is read from.
-      fs::path path(p.configuration);
-      if (path.is_relative() && !c.from_override("configuration")) path = c.scene_dir / path;
-      std::error_code ec;
-      const fs::path absolute = fs::absolute(path, ec);
-      p.configuration = (ec ? path : absolute).lexically_normal().string();
+      p.configuration = resolved_path(p.configuration, "configuration", c);
+    }
+    if (!p.checkpoint.empty()) {
+      p.checkpoint = resolved_path(p.checkpoint, "checkpoint", c);
+      if (!fs::is_regular_file(p.checkpoint))
+        c.fail(c.describe("checkpoint", toml_quote(p.checkpoint)) + ": no such file (give a run's checkpoint.bin)");
     }
   };
   return s;

@@ -134,3 +134,53 @@ TEST_CASE("SIGTERM stops a run cleanly with a checkpoint; rerunning finishes it"
   fs::remove_all(reference);
   fs::remove_all(stopped);
 }
+
+#include "engine/initial_configuration.hpp"
+#include "engine/observables.hpp"
+#include "engine/run_checkpoint.hpp"
+#include "engine/simulation.hpp"
+#include "io/scene_reader.hpp"
+
+TEST_CASE("a run branched from a checkpoint continues the parent's state bitwise, with its own settings", "[checkpoint]") {
+  using namespace stribeck;
+  const std::string dir = (fs::temp_directory_path() / ("stribeck_branch_" + std::to_string(getpid()))).string();
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const Scene parent_scene = read_scene(kScene, {"output.directory=" + dir});
+  Simulation parent(parent_scene, initial_configuration(parent_scene));
+  for (int k = 0; k < 40; ++k) parent.step();  // springs and contacts exist by now
+  ObservableRecorder rec(0.01);
+  write_checkpoint(parent_scene, parent, rec, Schedule{});
+  const std::vector<Vec3> at_branch = parent.positions();
+  const Eigen::VectorXd velocity_at_branch = parent.velocity();
+  for (int k = 0; k < 20; ++k) parent.step();
+
+  // Same settings: the same 20 steps, to the bit, with the clock counting from zero.
+  const std::string checkpoint = "particles.checkpoint=" + dir + "/checkpoint.bin";
+  const Scene same = read_scene(kScene, {"output.directory=" + dir + "/same", checkpoint});
+  Simulation branch(same, initial_configuration(same));
+  branch_from_checkpoint(same, branch);
+  CHECK(branch.strain() == 0.0);
+  CHECK(branch.steps() == 0);
+  CHECK(branch.positions() == at_branch);
+  for (int k = 0; k < 20; ++k) branch.step();
+  CHECK(branch.positions() == parent.positions());
+
+  // Another step size: the first step scales with it, because the restored velocities set dt.
+  const Scene finer = read_scene(kScene, {"output.directory=" + dir + "/finer", checkpoint, "time.max_displacement=0.001"});
+  Simulation fine(finer, initial_configuration(finer));
+  branch_from_checkpoint(finer, fine);
+  CHECK(fine.velocity() == velocity_at_branch);
+  const StepReport fine_step = fine.step();
+  Simulation coarse(same, initial_configuration(same));
+  branch_from_checkpoint(same, coarse);
+  const StepReport coarse_step = coarse.step();
+  // Both steps are redone only if their own velocities call for it; the first choice is max_displacement/|V|.
+  if (fine_step.retries == 0 && coarse_step.retries == 0) CHECK(coarse_step.dt == Approx(10 * fine_step.dt).epsilon(1e-12));
+
+  // Another set of particles is refused with the checkpoint named.
+  const Scene other = read_scene(kScene, {"output.directory=" + dir + "/other", checkpoint, "particles.count=61"});
+  Simulation wrong(other, initial_configuration(other));
+  CHECK_THROWS_WITH(branch_from_checkpoint(other, wrong), Catch::Contains("particles.checkpoint"));
+  fs::remove_all(dir);
+}
