@@ -25,7 +25,8 @@ const std::string kGood = kData + "/good_scene.toml";
 // Field-by-field equality, so a round trip that loses or changes any value fails (exact, not approximate:
 // the resolved scene is meant to be lossless).
 auto tie(const ParticlesSection& s) {
-  return std::tie(s.count, s.box, s.volume_fraction, s.radii, s.volume_shares, s.seed, s.min_gap, s.configuration);
+  return std::tie(s.count, s.box, s.volume_fraction, s.radii, s.volume_shares, s.seed, s.min_gap, s.configuration,
+                  s.checkpoint);
 }
 auto tie(const FlowSection& s) { return std::tie(s.shear_rate, s.strain, s.steady_from); }
 auto tie(const TimeSection& s) { return std::tie(s.scheme, s.max_displacement, s.dt, s.max_steps); }
@@ -36,7 +37,7 @@ auto tie(const ExponentialRepulsionSection& s) {
 auto tie(const VanDerWaalsSection& s) { return std::tie(s.strength, s.epsilon, s.offset, s.range); }
 auto tie(const ContactSection& s) {
   return std::tie(s.normal, s.kn, s.asperity_height, s.delta_c, s.kt, s.friction, s.mu, s.mu_min, s.mu_max,
-                  s.log_a, s.log_b, s.fixed_point_passes, s.newton_iterations, s.newton_tolerance);
+                  s.log_a, s.log_b, s.sliding, s.fixed_point_passes, s.newton_iterations, s.newton_tolerance);
 }
 auto tie(const SolverSection& s) {
   return std::tie(s.backend, s.ordering, s.supernodal, s.threads, s.residual_limit);
