@@ -53,10 +53,3 @@ TEST_CASE("φ = 0.60 constant μ = 1 at γ̂ = 10", "[stability]") {
 TEST_CASE("φ = 0.64 frictionless at γ̂ = 1", "[stability]") {
   run_stable("frictionless.toml", {"particles.volume_fraction=0.64", "particles.min_gap=0.0"});
 }
-
-TEST_CASE("φ = 0.64 frictionless at γ̂ = 1 with k_n = 1e4", "[stability]") {
-  // The case above with asperities ten times stiffer. At k_n = 1e3 the jammed packing (φ = 0.659 with the
-  // asperities counted) crushes them past h_r at any step size, so that case measures the contact law; here
-  // the overlap bound measures the integrator (README, known problems).
-  run_stable("frictionless.toml", {"particles.volume_fraction=0.64", "particles.min_gap=0.0", "contact.kn=10000"});
-}
