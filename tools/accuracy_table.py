@@ -92,24 +92,28 @@ def main(out, png=None):
               f"{d['steps_per_unit_strain']:.0f} | {seconds:.1f} | {d.get('newton_iterations', 0)} | "
               f"{d.get('fixed_point_passes', 0)} |")
     if png:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(7, 4.5))
-        ax.axhspan(-3, 3, color="0.9", label="±3 % of the reference")
-        for label, diff, error, seconds in points:
-            colour = "C3" if label.startswith("explicit") else ("k" if label.startswith("ref") else "C0")
-            ax.errorbar(seconds, 100 * diff, yerr=100 * error, fmt="o", color=colour, capsize=2)
-            ax.annotate(label, (seconds, 100 * diff), fontsize=7, xytext=(3, 3), textcoords="offset points")
-        ax.set_xscale("log")
-        ax.set_xlabel("wall seconds per unit strain")
-        ax.set_ylabel(r"$(\eta_r - \eta_r^{ref}) / \eta_r^{ref}$  [%]")
-        ax.set_title("error bars: paired error (combined where unpaired); red: explicit scheme", fontsize=8)
-        ax.legend(fontsize=7, loc="upper right")
-        fig.tight_layout()
-        fig.savefig(png, dpi=120)
+        pareto_plot(points, png, "error bars: paired error (combined where unpaired); red: explicit scheme")
         print(f"\n{png}")
 
+
+def pareto_plot(points, png, title):
+    """Signed error against wall seconds per strain: points are (label, difference, error, seconds)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ax.axhspan(-3, 3, color="0.9", label="±3 % of the reference")
+    for label, diff, error, seconds in points:
+        colour = "C3" if label.startswith("explicit") else ("k" if label.startswith("ref") else "C0")
+        ax.errorbar(seconds, 100 * diff, yerr=100 * error, fmt="o", color=colour, capsize=2)
+        ax.annotate(label, (seconds, 100 * diff), fontsize=7, xytext=(3, 3), textcoords="offset points")
+    ax.set_xscale("log")
+    ax.set_xlabel("wall seconds per unit strain")
+    ax.set_ylabel(r"$(\eta_r - \eta_r^{ref}) / \eta_r^{ref}$  [%]")
+    ax.set_title(title, fontsize=8)
+    ax.legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    fig.savefig(png, dpi=120)
 
 if __name__ == "__main__":
     main(*sys.argv[1:])
