@@ -9,7 +9,8 @@
 namespace stribeck {
 
 namespace {
-const std::string kMagic = "STRIBECK-CHECKPOINT-1";
+// 2: the recorder also carries the implicit-sliding GMRES count.
+const std::string kMagic = "STRIBECK-CHECKPOINT-2";
 constexpr std::size_t kMaxSize = std::size_t(1) << 34;  // guards against reading garbage as a length
 }  // namespace
 
