@@ -49,14 +49,7 @@ TEST_CASE("a driven contact sticks below μF_n and slides above it with |F_t| ca
     scene.time.dt = 1e-3;
     Simulation sim(scene, two_spheres(0.005));
     sim.set_shear_rate(0.0);
-    // Loads: squeeze along x, shear along ±y, and torques that cancel the contact's torque a n × F_t when
-    // the contact holds, so that sticking is a static equilibrium.
-    Eigen::VectorXd load = Eigen::VectorXd::Zero(12);
-    load.segment<3>(0) = Vec3(normal_load, tangential_load, 0);
-    load.segment<3>(3) = Vec3(0, 0, tangential_load);
-    load.segment<3>(6) = Vec3(-normal_load, -tangential_load, 0);
-    load.segment<3>(9) = Vec3(0, 0, tangential_load);
-    sim.set_external_load(load);
+    sim.set_external_load(testing::squeeze_and_shear(normal_load, tangential_load));
     // 200 steps settle the contact (it sticks within ~10); the load does not follow the pair axis, so a
     // much longer run would show the genuine rolling (buckling) instability of a column under axial load.
     const double kt = 1000.0 / 5e-4;

@@ -71,12 +71,7 @@ TEST_CASE("a coupled sliding step balances forces with |F_t| = μ F_n at the end
     for (int step = 0; step < 150; ++step) {
       // A squeeze that grows every step, so F_n changes within each step, and a tangential load above μF_n.
       const double normal_load = 10.0 + 0.5 * step, tangential_load = 0.8 * normal_load;
-      Eigen::VectorXd load = Eigen::VectorXd::Zero(12);
-      // Torques as in the stick/slip test of test_contact.cpp, so the pair cannot roll instead of slipping.
-      load.segment<3>(0) = Vec3(normal_load, tangential_load, 0);
-      load.segment<3>(3) = Vec3(0, 0, tangential_load);
-      load.segment<3>(6) = Vec3(-normal_load, -tangential_load, 0);
-      load.segment<3>(9) = Vec3(0, 0, tangential_load);
+      const Eigen::VectorXd load = testing::squeeze_and_shear(normal_load, tangential_load);
       sim.set_external_load(load);
       const bool sliding_at_start = sim.assembler().history(0) && sim.assembler().history(0)->sliding;
       sim.step();

@@ -122,6 +122,17 @@ inline std::size_t contact_index(const Simulation& sim) {
   throw std::logic_error("no contact component");
 }
 
+// Loads on the two spheres of two_spheres(): a squeeze along x, a shear along ±y, and torques that cancel
+// the contact's torque a n × F_t, so that the pair sticks (a static equilibrium) or slips, but cannot roll.
+inline Eigen::VectorXd squeeze_and_shear(double normal_load, double tangential_load) {
+  Eigen::VectorXd load = Eigen::VectorXd::Zero(12);
+  load.segment<3>(0) = Vec3(normal_load, tangential_load, 0);
+  load.segment<3>(3) = Vec3(0, 0, tangential_load);
+  load.segment<3>(6) = Vec3(-normal_load, -tangential_load, 0);
+  load.segment<3>(9) = Vec3(0, 0, tangential_load);
+  return load;
+}
+
 // Two unit spheres on the x axis with surface gap `gap`, in a box large enough to keep images away.
 inline Configuration two_spheres(double gap) {
   Configuration c;
