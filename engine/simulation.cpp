@@ -80,11 +80,7 @@ SolveStats Simulation::solve_system(const Eigen::VectorXd& b, Eigen::VectorXd& x
   const SymmetricCsc& A = assembler_->matrix();
   SolveStats stats = same_matrix ? solver_->solve_again(A, b.data(), x.data()) : solver_->solve(A, b.data(), x.data());
   if (!assembler_->has_coupling()) return stats;
-  const Assembler::CouplingMatrix& C = assembler_->coupling();
-  const LinearMap apply = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) {
-    A.multiply(in.data(), out.data());
-    out.noalias() += C * in;
-  };
+  const LinearMap apply = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) { apply_system(in, out); };
   const LinearMap precondition = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) {
     out.setZero();
     const SolveStats inner = solver_->solve_again(A, in.data(), out.data());
@@ -100,12 +96,16 @@ SolveStats Simulation::solve_system(const Eigen::VectorXd& b, Eigen::VectorXd& x
   return stats;
 }
 
+void Simulation::apply_system(const Eigen::VectorXd& in, Eigen::VectorXd& out) const {
+  out.resize(in.size());
+  assembler_->matrix().multiply(in.data(), out.data());
+  if (assembler_->has_coupling()) out.noalias() += assembler_->coupling() * in;
+}
+
 double Simulation::system_residual(const Eigen::VectorXd& b, const Eigen::VectorXd& x) const {
-  const SymmetricCsc& A = assembler_->matrix();
-  if (!assembler_->has_coupling()) return relative_residual(A, b.data(), x.data());
-  Eigen::VectorXd r(b.size());
-  A.multiply(x.data(), r.data());
-  r.noalias() += assembler_->coupling() * x;
+  if (!assembler_->has_coupling()) return relative_residual(assembler_->matrix(), b.data(), x.data());
+  Eigen::VectorXd r;
+  apply_system(x, r);
   const double bn = b.norm();
   return bn > 0 ? (b - r).norm() / bn : (b - r).norm();
 }

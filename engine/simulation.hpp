@@ -94,6 +94,7 @@ class Simulation {
   void solve_into(StepReport& report);
   SolveStats solve_system(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool same_matrix);
   double system_residual(const Eigen::VectorXd& b, const Eigen::VectorXd& x) const;
+  void apply_system(const Eigen::VectorXd& in, Eigen::VectorXd& out) const;  // (A + C) in
   void check_step(const StepReport& report) const;
   void newton(StepReport& report, const Eigen::VectorXd* external);
   void solve_stress_controlled(StepReport& report);
