@@ -13,6 +13,10 @@ bool couples_sliding(const AssemblyParameters& p, const PairResponse& r) {
 Vector12 sliding_per_normal(const PairGeometry& g, const PairResponse& r) {
   return generalised_force(g, 0.0, r.tangential_per_normal);
 }
+// The coupling's share of the end-of-step force for a pair velocity v (12): -dt k'_n (b·v) T μŝ.
+Vector12 sliding_coupling_force(const PairGeometry& g, const PairResponse& r, double dt, const Vector12& v) {
+  return -dt * r.normal_stiffness * normal_operator(g.n).dot(v) * sliding_per_normal(g, r);
+}
 }  // namespace
 
 Assembler::Assembler(std::vector<const PairInteraction*> components) : components_(std::move(components)) {
@@ -144,8 +148,13 @@ void Assembler::build_system(const std::vector<double>& radii, const Eigen::Vect
     }
     if (block_used) pattern_.add_pair(static_cast<int>(p), block);
   }
-  coupling_.resize(6 * n, 6 * n);
-  coupling_.setFromTriplets(coupling.begin(), coupling.end());
+  // Without sliding coupling (the default scheme) the per-step cost is one emptiness check.
+  if (!coupling.empty()) {
+    coupling_.resize(6 * n, 6 * n);
+    coupling_.setFromTriplets(coupling.begin(), coupling.end());
+  } else if (coupling_.size() > 0) {
+    coupling_ = CouplingMatrix();
+  }
   rhs_ = rhs_at(params_.shear_rate, external);
 }
 
@@ -172,8 +181,7 @@ Eigen::VectorXd Assembler::rhs_at(double shear_rate, const Eigen::VectorXd* exte
         const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
         force -= params_.dt * r.tangential_stiffness * S.transpose() * (S * v_aff);
       }
-      if (couples_sliding(params_, r))
-        force -= params_.dt * r.normal_stiffness * normal_operator(g.n).dot(v_aff) * sliding_per_normal(g, r);
+      if (couples_sliding(params_, r)) force += sliding_coupling_force(g, r, params_.dt, v_aff);
     }
     if (!used) continue;
     rhs.segment<6>(6 * g.i) += force.head<6>();
@@ -203,8 +211,7 @@ Vector12 Assembler::end_of_step_force(std::size_t c, std::size_t p, const Eigen:
     const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
     f -= params_.dt * r.tangential_stiffness * S.transpose() * (S * vt);
   }
-  if (tangential && couples_sliding(params_, r))
-    f -= params_.dt * r.normal_stiffness * normal_operator(g.n).dot(vt) * sliding_per_normal(g, r);
+  if (tangential && couples_sliding(params_, r)) f += sliding_coupling_force(g, r, params_.dt, vt);
   return f;
 }
 

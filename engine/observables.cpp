@@ -54,7 +54,8 @@ void ObservableRecorder::add_step(const Simulation& sim, const StepReport& repor
   accumulate("shear_rate", rate, w);
   // Solver cost per step, unweighted: a mean over steps, not over time.
   solver_sums_["solver/iterations"] += report.solve.iterations;
-  if (report.solve.outer_iterations > 0) solver_sums_["solver/outer_iterations"] += report.solve.outer_iterations;
+  // Every interval, zero included: the series must stay aligned with the sample strains (restart replay).
+  solver_sums_["solver/outer_iterations"] += report.solve.outer_iterations;
   solver_sums_["solver/seconds_per_step"] +=
       report.solve.seconds_analysis + report.solve.seconds_factorization + report.solve.seconds_solve;
   weight_ += w;
