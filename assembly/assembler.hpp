@@ -52,6 +52,8 @@ class Assembler {
   // stick/slip states the last solve found. advance returns the number of pairs that changed state.
   int advance_histories(const Eigen::VectorXd& velocity);
   void restart_step_keeping_states();
+  // Back to the start-of-step histories entirely: the step is redone at another dt.
+  void restore_start_histories() { if (any_history_) histories_ = start_histories_; }
 
   std::size_t pair_count() const { return geometry_.size(); }
   const PairGeometry& geometry(std::size_t p) const { return geometry_[p]; }

@@ -136,8 +136,8 @@ void Simulation::solve_stress_controlled(StepReport& report) {
   report.solve.relative_residual = system_residual(b, velocity_);
 }
 
-void Simulation::newton(StepReport& report, const Eigen::VectorXd* external) {
-  if (!scene_.contact || scene_.time.scheme != Scheme::implicit) return;
+bool Simulation::newton(StepReport& report, const Eigen::VectorXd* external, const std::function<bool()>& redo_shorter) {
+  if (!scene_.contact || scene_.time.scheme != Scheme::implicit) return false;
   for (int k = 0; k < scene_.contact->newton_iterations; ++k) {
     const Eigen::VectorXd iterate = velocity_;
     auto t0 = Clock::now();
@@ -145,9 +145,11 @@ void Simulation::newton(StepReport& report, const Eigen::VectorXd* external) {
     seconds_.assembly += seconds_since(t0);
     solve_into(report);
     ++report.newton_iterations;
+    if (redo_shorter()) return true;
     const double change = (velocity_ - iterate).cwiseAbs().maxCoeff();
     if (change <= scene_.contact->newton_tolerance * std::max(velocity_.cwiseAbs().maxCoeff(), shear_rate_)) break;
   }
+  return false;
 }
 
 void Simulation::check_step(const StepReport& report) const {
@@ -207,37 +209,52 @@ StepReport Simulation::step() {
   assembler_->assemble(params, a_, velocity_, external);
   seconds_.assembly += seconds_since(t0);
 
-  solve_into(report);
   // The step size came from the last step's velocities; when this step's are much larger (the first step,
-  // a new force chain) redo it at the size they call for, a few times at most. A coupled (implicit-sliding)
-  // system that GMRES could not solve is redone at a quarter of the step: dt scales the coupling.
-  while (scene_.time.dt == 0 && report.retries < kMaxRetries) {
+  // a new force chain) redo it at the size they call for, a few times at most. The check follows every solve
+  // of the step, Newton iterations and fixed-point passes included, so that a pass that finds a faster motion
+  // shortens the step instead of failing check_step. A coupled (implicit-sliding) system that GMRES could not
+  // solve is redone at a quarter of the step: dt scales the coupling.
+  const bool adaptive = scene_.time.dt == 0;
+  auto redo_shorter = [&]() {
+    if (!adaptive || report.retries >= kMaxRetries) return false;
     double wanted = scene_.time.max_displacement / fastest_velocity();
     if (!report.solve.converged)
       wanted = std::min(wanted, 0.25 * report.dt);
     else if (report.dt <= kRetryFactor * wanted)
-      break;
+      return false;
     report.dt = params.dt = wanted;
     ++report.retries;
+    assembler_->restore_start_histories();
+    return true;
+  };
+  for (bool redo = true; redo;) {
+    redo = false;
+    solve_into(report);
+    if (redo_shorter() || newton(report, external, redo_shorter)) {
+      redo = true;
+    } else {
+      check_step(report);
+      int changed = assembler_->advance_histories(velocity_);
+      for (int pass = 0; changed > 0 && scene_.contact && pass < scene_.contact->fixed_point_passes; ++pass) {
+        // Redo the step from x^n with the stick/slip states the last solve found (DESIGN §5).
+        t0 = Clock::now();
+        assembler_->restart_step_keeping_states();
+        assembler_->assemble(params, a_, velocity_, external);
+        seconds_.assembly += seconds_since(t0);
+        solve_into(report);
+        ++report.fixed_point_passes;
+        if (redo_shorter() || newton(report, external, redo_shorter)) {
+          redo = true;
+          break;
+        }
+        check_step(report);
+        changed = assembler_->advance_histories(velocity_);
+      }
+    }
+    if (!redo) break;
     t0 = Clock::now();
     assembler_->assemble(params, a_, velocity_, external);
     seconds_.assembly += seconds_since(t0);
-    solve_into(report);
-  }
-  newton(report, external);
-  check_step(report);
-  int changed = assembler_->advance_histories(velocity_);
-  while (changed > 0 && scene_.contact && report.fixed_point_passes < scene_.contact->fixed_point_passes) {
-    // Redo the step from x^n with the stick/slip states the last solve found (DESIGN §5).
-    t0 = Clock::now();
-    assembler_->restart_step_keeping_states();
-    assembler_->assemble(params, a_, velocity_, external);
-    seconds_.assembly += seconds_since(t0);
-    solve_into(report);
-    newton(report, external);
-    check_step(report);
-    changed = assembler_->advance_histories(velocity_);
-    ++report.fixed_point_passes;
   }
 
   t0 = Clock::now();

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -96,7 +97,8 @@ class Simulation {
   double system_residual(const Eigen::VectorXd& b, const Eigen::VectorXd& x) const;
   void apply_system(const Eigen::VectorXd& in, Eigen::VectorXd& out) const;  // (A + C) in
   void check_step(const StepReport& report) const;
-  void newton(StepReport& report, const Eigen::VectorXd* external);
+  // Returns true when an iterate called for a shorter step (redo_shorter said so): the step is redone.
+  bool newton(StepReport& report, const Eigen::VectorXd* external, const std::function<bool()>& redo_shorter);
   void solve_stress_controlled(StepReport& report);
   void move(double dt);
 

@@ -143,3 +143,35 @@ TEST_CASE("at k_n = 1e5 implicit sliding runs at 20x the step where explicit μF
   CHECK_FALSE(large_implicit.diverged);
   CHECK(large_implicit.worst_overlap < 0.01);
 }
+
+// Every solve of a step obeys the adaptive step control, including the Newton iterations and fixed-point
+// passes that follow the first solve: a pass that finds a faster motion (a contact changing state) redoes the
+// step at the dt that motion calls for. Before, such a pass went unchecked and implicit sliding with two
+// passes stopped at step 5 with "particle 44 moved 0.72 in one step".
+TEST_CASE("Newton iterations and fixed-point passes that find a faster motion shorten the step", "[contact][friction][gmres]") {
+  const std::string data = std::string(STRIBECK_SOURCE_DIR) + "/tests/data/phi057_kn1e5_sheared.txt";
+  const double max_displacement = 0.01;
+  for (const std::vector<std::string>& variant :
+       {std::vector<std::string>{"contact.sliding=implicit", "contact.fixed_point_passes=2"},
+        std::vector<std::string>{"contact.newton_iterations=2", "contact.fixed_point_passes=1"}}) {
+    std::vector<std::string> overrides = {"particles.configuration=" + data, "flow.shear_rate=10", "contact.kn=1e5",
+                                          "time.max_displacement=0.01", "flow.strain=1", "flow.steady_from=0"};
+    overrides.insert(overrides.end(), variant.begin(), variant.end());
+    INFO(variant[0] << ", " << variant[1]);
+    const Scene scene = read_scene(std::string(STRIBECK_SOURCE_DIR) + "/cases/paper/phi057_log_decay.toml", overrides);
+    Simulation sim(scene, initial_configuration(scene));
+    int redone = 0;
+    for (int k = 0; k < 30; ++k) {
+      StepReport report;
+      REQUIRE_NOTHROW(report = sim.step());
+      redone += report.retries > 0;
+      double fastest = sim.shear_rate();
+      for (std::size_t i = 0; i < sim.positions().size(); ++i)
+        fastest = std::max(fastest, sim.velocity().segment<3>(6 * i).norm());
+      INFO("step " << k << ", dt " << report.dt << ", retries " << report.retries);
+      if (report.retries < Simulation::kMaxRetries)
+        CHECK(report.dt * fastest <= Simulation::kRetryFactor * max_displacement * (1 + 1e-12));
+    }
+    CHECK(redone > 0);  // the state is stiff enough that some steps are redone
+  }
+}
