@@ -101,6 +101,9 @@ int Assembler::relinearise(const std::vector<double>& radii, const Eigen::Vector
       if (force != r.normal_force || at.normal_stiffness != r.normal_stiffness) ++moved;
       r.normal_force = force;
       r.normal_stiffness = at.normal_stiffness;
+      // An implicit-sliding Coulomb force is μŝ times the linearised normal force; keep its constant part
+      // on the re-linearised law, or an opening contact would keep its start-of-step friction.
+      if (r.tangential_per_normal.squaredNorm() > 0) r.tangential_force = force * r.tangential_per_normal;
     }
   }
   build_system(radii, external);

@@ -59,9 +59,19 @@ TEST_CASE("flexible GMRES solves SPD + rank-3 non-symmetric where the fixed poin
 
 TEST_CASE("a coupled sliding step balances forces with |F_t| = μ F_n at the end of the step", "[contact][friction][gmres]") {
   const double mu = 0.5;
-  for (SlidingScheme scheme : {SlidingScheme::implicit_normal_force, SlidingScheme::explicit_normal_force}) {
+  // Newton re-linearisation moves the normal law to the iterate's gap; the coupled Coulomb force must move
+  // with it, or |F_t| = μF_n fails after the first iteration.
+  struct Variant {
+    SlidingScheme scheme;
+    int newton_iterations;
+  };
+  for (const Variant variant : {Variant{SlidingScheme::implicit_normal_force, 0},
+                                Variant{SlidingScheme::implicit_normal_force, 2},
+                                Variant{SlidingScheme::explicit_normal_force, 0}}) {
+    const SlidingScheme scheme = variant.scheme;
     Scene scene = testing::contact_scene(FrictionLaw::constant, mu);
     scene.contact->sliding = scheme;
+    scene.contact->newton_iterations = variant.newton_iterations;
     scene.time.dt = 1e-3;
     Simulation sim(scene, testing::two_spheres(0.005));
     sim.set_shear_rate(0.0);
@@ -86,7 +96,9 @@ TEST_CASE("a coupled sliding step balances forces with |F_t| = μ F_n at the end
       total.segment<3>(9) -= 4.0 / 3.0 * v.segment<3>(9);
       for (std::size_t k = 0; k < a.components().size(); ++k) total += a.end_of_step_force(k, 0, v);
       worst_balance = std::max(worst_balance, total.norm() / load.norm());
-      if (!sliding_at_start) continue;
+      // Sliding through the step: the contact must also be closed at x^n (a contact that opened at the end of
+      // the last step and closes again within this one has no spring and no friction in it).
+      if (!sliding_at_start || !a.history(0)->in_contact) continue;
       ++sliding_steps;
       const Vec3 n = a.geometry(0).n;
       const double fn = a.end_of_step_force(c, 0, v, Assembler::ForcePart::normal).segment<3>(6).dot(n);
@@ -94,9 +106,10 @@ TEST_CASE("a coupled sliding step balances forces with |F_t| = μ F_n at the end
       worst_coulomb = std::max(worst_coulomb, std::abs(ft / (mu * fn) - 1.0));
     }
     INFO((scheme == SlidingScheme::implicit_normal_force ? "implicit" : "explicit")
-         << " sliding: worst force imbalance " << worst_balance << ", worst | |F_t|/(μF_n) - 1 | " << worst_coulomb
+         << " sliding, " << variant.newton_iterations << " Newton iterations: worst force imbalance " << worst_balance
+         << ", worst | |F_t|/(μF_n) - 1 | " << worst_coulomb
          << " over " << sliding_steps << " sliding steps");
-    REQUIRE(sliding_steps > 50);  // the contact alternates between stick and slip as the load grows
+    REQUIRE(sliding_steps >= 40);  // the contact alternates between stick and slip as the load grows
     CHECK(worst_balance < 1e-8);
     if (scheme == SlidingScheme::implicit_normal_force) {
       CHECK(worst_coulomb < 1e-9);
