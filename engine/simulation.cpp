@@ -227,31 +227,29 @@ StepReport Simulation::step() {
     assembler_->restore_start_histories();
     return true;
   };
-  for (bool redo = true; redo;) {
-    redo = false;
+  // One solve and what follows it: Newton iterations, the step checks, the stick/slip update. False when the
+  // motion called for a shorter step (dt is shortened already).
+  int changed = 0;
+  auto solve_checked = [&]() {
     solve_into(report);
-    if (redo_shorter() || newton(report, external, redo_shorter)) {
-      redo = true;
-    } else {
-      check_step(report);
-      int changed = assembler_->advance_histories(velocity_);
-      for (int pass = 0; changed > 0 && scene_.contact && pass < scene_.contact->fixed_point_passes; ++pass) {
-        // Redo the step from x^n with the stick/slip states the last solve found (DESIGN §5).
-        t0 = Clock::now();
-        assembler_->restart_step_keeping_states();
-        assembler_->assemble(params, a_, velocity_, external);
-        seconds_.assembly += seconds_since(t0);
-        solve_into(report);
-        ++report.fixed_point_passes;
-        if (redo_shorter() || newton(report, external, redo_shorter)) {
-          redo = true;
-          break;
-        }
-        check_step(report);
-        changed = assembler_->advance_histories(velocity_);
-      }
+    if (redo_shorter() || newton(report, external, redo_shorter)) return false;
+    check_step(report);
+    changed = assembler_->advance_histories(velocity_);
+    return true;
+  };
+  for (;;) {
+    bool accepted = solve_checked();
+    for (int pass = 0; accepted && changed > 0 && scene_.contact && pass < scene_.contact->fixed_point_passes;
+         ++pass) {
+      // Redo the step from x^n with the stick/slip states the last solve found (DESIGN §5).
+      t0 = Clock::now();
+      assembler_->restart_step_keeping_states();
+      assembler_->assemble(params, a_, velocity_, external);
+      seconds_.assembly += seconds_since(t0);
+      ++report.fixed_point_passes;
+      accepted = solve_checked();
     }
-    if (!redo) break;
+    if (accepted) break;
     t0 = Clock::now();
     assembler_->assemble(params, a_, velocity_, external);
     seconds_.assembly += seconds_since(t0);
