@@ -136,7 +136,7 @@ void Simulation::solve_stress_controlled(StepReport& report) {
   report.solve.relative_residual = system_residual(b, velocity_);
 }
 
-bool Simulation::newton(StepReport& report, const Eigen::VectorXd* external, const std::function<bool()>& redo_shorter) {
+bool Simulation::newton(StepReport& report, const Eigen::VectorXd* external) {
   if (!scene_.contact || scene_.time.scheme != Scheme::implicit) return false;
   for (int k = 0; k < scene_.contact->newton_iterations; ++k) {
     const Eigen::VectorXd iterate = velocity_;
@@ -145,11 +145,29 @@ bool Simulation::newton(StepReport& report, const Eigen::VectorXd* external, con
     seconds_.assembly += seconds_since(t0);
     solve_into(report);
     ++report.newton_iterations;
-    if (redo_shorter()) return true;
+    if (shorten_step(report)) return true;
     const double change = (velocity_ - iterate).cwiseAbs().maxCoeff();
     if (change <= scene_.contact->newton_tolerance * std::max(velocity_.cwiseAbs().maxCoeff(), shear_rate_)) break;
   }
   return false;
+}
+
+// The step size came from the last step's velocities; when this step's are much larger (the first step,
+// a new force chain) the step is redone at the size they call for, a few times at most. Asked after every
+// solve of the step, Newton iterations and fixed-point passes included, so that a pass that finds a faster
+// motion shortens the step instead of failing check_step. A coupled (implicit-sliding) system that GMRES
+// could not solve is redone at a quarter of the step: dt scales the coupling.
+bool Simulation::shorten_step(StepReport& report) {
+  if (scene_.time.dt > 0 || report.retries >= kMaxRetries) return false;
+  double wanted = scene_.time.max_displacement / fastest_velocity();
+  if (!report.solve.converged)
+    wanted = std::min(wanted, 0.25 * report.dt);
+  else if (report.dt <= kRetryFactor * wanted)
+    return false;
+  report.dt = wanted;
+  ++report.retries;
+  assembler_->restore_start_histories();
+  return true;
 }
 
 void Simulation::check_step(const StepReport& report) const {
@@ -209,30 +227,12 @@ StepReport Simulation::step() {
   assembler_->assemble(params, a_, velocity_, external);
   seconds_.assembly += seconds_since(t0);
 
-  // The step size came from the last step's velocities; when this step's are much larger (the first step,
-  // a new force chain) redo it at the size they call for, a few times at most. The check follows every solve
-  // of the step, Newton iterations and fixed-point passes included, so that a pass that finds a faster motion
-  // shortens the step instead of failing check_step. A coupled (implicit-sliding) system that GMRES could not
-  // solve is redone at a quarter of the step: dt scales the coupling.
-  const bool adaptive = scene_.time.dt == 0;
-  auto redo_shorter = [&]() {
-    if (!adaptive || report.retries >= kMaxRetries) return false;
-    double wanted = scene_.time.max_displacement / fastest_velocity();
-    if (!report.solve.converged)
-      wanted = std::min(wanted, 0.25 * report.dt);
-    else if (report.dt <= kRetryFactor * wanted)
-      return false;
-    report.dt = params.dt = wanted;
-    ++report.retries;
-    assembler_->restore_start_histories();
-    return true;
-  };
   // One solve and what follows it: Newton iterations, the step checks, the stick/slip update. False when the
-  // motion called for a shorter step (dt is shortened already).
+  // motion called for a shorter step (report.dt is shortened already).
   int changed = 0;
   auto solve_checked = [&]() {
     solve_into(report);
-    if (redo_shorter() || newton(report, external, redo_shorter)) return false;
+    if (shorten_step(report) || newton(report, external)) return false;
     check_step(report);
     changed = assembler_->advance_histories(velocity_);
     return true;
@@ -250,6 +250,7 @@ StepReport Simulation::step() {
       accepted = solve_checked();
     }
     if (accepted) break;
+    params.dt = report.dt;
     t0 = Clock::now();
     assembler_->assemble(params, a_, velocity_, external);
     seconds_.assembly += seconds_since(t0);

@@ -2,7 +2,6 @@
 #pragma once
 
 #include <Eigen/Dense>
-#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -97,8 +96,11 @@ class Simulation {
   double system_residual(const Eigen::VectorXd& b, const Eigen::VectorXd& x) const;
   void apply_system(const Eigen::VectorXd& in, Eigen::VectorXd& out) const;  // (A + C) in
   void check_step(const StepReport& report) const;
-  // Returns true when an iterate called for a shorter step (redo_shorter said so): the step is redone.
-  bool newton(StepReport& report, const Eigen::VectorXd* external, const std::function<bool()>& redo_shorter);
+  // True when an iterate called for a shorter step (shorten_step): the step is redone.
+  bool newton(StepReport& report, const Eigen::VectorXd* external);
+  // Adaptive step control after a solve: true (report.dt shortened, histories back at the start of the step)
+  // when the solved motion exceeds the step the last velocities allowed.
+  bool shorten_step(StepReport& report);
   void solve_stress_controlled(StepReport& report);
   void move(double dt);
 

@@ -49,8 +49,6 @@ def main(dirs, png=None):
         points.append((label, diff, diff_err, seconds))
         print(f"| {label} | {len(runs)} | {eta:.4g} ± {eta_err:.2g} | {100 * diff:+.1f} ± {100 * diff_err:.1f} % | "
               f"{seconds:.1f} | {passes:.2f} |")
-
-
     if png:
         pareto_plot(points, png, f"error bars: standard error of the difference over {len(dirs)} starts")
         print(f"\n{png}")

@@ -115,5 +115,6 @@ def pareto_plot(points, png, title):
     fig.tight_layout()
     fig.savefig(png, dpi=120)
 
+
 if __name__ == "__main__":
     main(*sys.argv[1:])
