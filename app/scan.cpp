@@ -36,7 +36,8 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 constexpr const char* kObservables[] = {"eta_r/total",      "eta_r/hydrodynamic", "eta_r/contact",
-                                        "eta_r/noncontact", "N1", "N2", "microstructure/contact_number"};
+                                        "eta_r/noncontact", "N1", "N2", "microstructure/contact_number",
+                                        "velocity/reversal_fraction"};
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr const char* kCheckpoint = kCheckpointFile;
 

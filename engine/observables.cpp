@@ -52,12 +52,14 @@ void ObservableRecorder::add_step(const Simulation& sim, const StepReport& repor
   accumulate("shear_stress", total(0, 1), w);
   accumulate("max_overlap", report.max_overlap, w);
   accumulate("shear_rate", rate, w);
-  // Solver cost per step, unweighted: a mean over steps, not over time.
-  solver_sums_["solver/iterations"] += report.solve.iterations;
+  // Solver cost and step-to-step velocity correlation, unweighted: means over steps, not over time.
+  per_step_sums_["solver/iterations"] += report.solve.iterations;
   // Every interval, zero included: the series must stay aligned with the sample strains (restart replay).
-  solver_sums_["solver/outer_iterations"] += report.solve.outer_iterations;
-  solver_sums_["solver/seconds_per_step"] +=
+  per_step_sums_["solver/outer_iterations"] += report.solve.outer_iterations;
+  per_step_sums_["solver/seconds_per_step"] +=
       report.solve.seconds_analysis + report.solve.seconds_factorization + report.solve.seconds_solve;
+  per_step_sums_["velocity/correlation"] += report.velocity_correlation;
+  per_step_sums_["velocity/reversal_fraction"] += report.velocity_correlation < 0 ? 1.0 : 0.0;
   weight_ += w;
   ++steps_in_interval_;
   interval_residual_ = std::max(interval_residual_, report.solve.relative_residual);
@@ -75,8 +77,8 @@ std::map<std::string, double> ObservableRecorder::close_interval(const Simulatio
   std::map<std::string, double> out;
   for (const auto& [name, sum] : sums_) out[name] = sum / weight_;
   out["dt"] = weight_ / steps_in_interval_;
-  for (auto& [name, sum] : solver_sums_) out[name] = sum / steps_in_interval_;
-  solver_sums_.clear();
+  for (auto& [name, sum] : per_step_sums_) out[name] = sum / steps_in_interval_;
+  per_step_sums_.clear();
   out["solver/max_relative_residual"] = interval_residual_;
   out["lees_edwards_offset"] = sim.box().offset();
   last_histograms_.clear();
@@ -100,7 +102,7 @@ std::map<std::string, double> ObservableRecorder::close_interval(const Simulatio
 
 void ObservableRecorder::save(ArchiveWriter& out) const {
   out.put(sums_);
-  out.put(solver_sums_);
+  out.put(per_step_sums_);
   out.put(histogram_sums_);
   out.put(last_histograms_);
   out.put(std::int64_t(histogram_history_.size()));
@@ -120,7 +122,7 @@ void ObservableRecorder::save(ArchiveWriter& out) const {
 
 void ObservableRecorder::restore(ArchiveReader& in) {
   sums_ = in.get_map();
-  solver_sums_ = in.get_map();
+  per_step_sums_ = in.get_map();
   histogram_sums_ = in.get_vector_map();
   last_histograms_ = in.get_vector_map();
   histogram_history_.resize(static_cast<std::size_t>(in.get_int()));

@@ -47,7 +47,7 @@ class ObservableRecorder {
   void accumulate(const std::string& name, double value, double weight);
   void accumulate(const std::string& name, const std::vector<double>& values, double weight);
   double asperity_height_;
-  std::map<std::string, double> sums_, solver_sums_;
+  std::map<std::string, double> sums_, per_step_sums_;
   std::map<std::string, std::vector<double>> histogram_sums_, last_histograms_;
   std::vector<std::map<std::string, std::vector<double>>> histogram_history_;
   double weight_ = 0;

@@ -196,7 +196,11 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  if (writer) write_json_file(outcome.summary_file, summary_json(scene, sim, rec, outcome, wall));
+  if (writer) {
+    const nlohmann::json summary = summary_json(scene, sim, rec, outcome, wall);
+    write_json_file(outcome.summary_file, summary);
+    for (const auto& w : summary["warnings"]) std::fprintf(stderr, "stribeck: warning: %s\n", w.get<std::string>().c_str());
+  }
   return outcome;
 }
 

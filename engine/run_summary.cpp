@@ -1,5 +1,6 @@
 #include "engine/run_summary.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 
 #include "engine/block_average.hpp"
@@ -15,6 +16,27 @@ nlohmann::json mean_error_json(const std::vector<double>& strains, const std::ve
     if (strains[k] >= from) steady.push_back(values[k]);
   const MeanError m = block_average(steady);
   return {{"mean", m.mean}, {"error", m.error}, {"samples", m.samples}, {"error_converged", m.converged}};
+}
+
+// A steady state in which more than this share of the steps reverse the velocity of the last one is an
+// artefact of the step, not a flow: resolved runs measured none, the contact oscillation of README "Known
+// problems" reverses 70-100 % of its steps.
+constexpr double kReversalWarning = 0.2;
+
+nlohmann::json run_warnings(const nlohmann::json& averages) {
+  nlohmann::json warnings = nlohmann::json::array();
+  const auto reversals = averages.find("velocity/reversal_fraction");
+  if (reversals != averages.end() && (*reversals)["mean"].get<double>() > kReversalWarning) {
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  "the velocity reversed between successive steps in %.0f %% of the steady-state steps: the step "
+                  "is too long for the contacts it resolves and the averages are biased. Use "
+                  "contact.newton_iterations = 2 with contact.fixed_point_passes = 1, or a smaller "
+                  "time.max_displacement",
+                  100 * (*reversals)["mean"].get<double>());
+    warnings.push_back(text);
+  }
+  return warnings;
 }
 
 }  // namespace
@@ -40,6 +62,7 @@ nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const Obs
     averages["eta_r/total"]["includes_einstein"] = true;
   }
   j["averages"] = averages;
+  j["warnings"] = run_warnings(averages);
   if (scene.flow.control == FlowControl::stress && averages.contains("shear_rate")) {
     // η_r = (σ_xy/σ0)/γ̂ with the time-averaged rate: the viscosity of the controlled-stress flow curve.
     const double rate = averages["shear_rate"]["mean"].get<double>();

@@ -199,6 +199,7 @@ void Simulation::check_step(const StepReport& report) const {
 
 StepReport Simulation::step() {
   StepReport report;
+  previous_velocity_ = velocity_;
   rebuild_if_needed(report);
   report.dt = choose_dt();
 
@@ -257,6 +258,7 @@ StepReport Simulation::step() {
   }
 
   t0 = Clock::now();
+  report.velocity_correlation = velocity_correlation();
   stress_ = compute_stress(*assembler_, velocity_, box_.volume(), shear_rate_);
   move(report.dt);
   seconds_.other += seconds_since(t0);
@@ -292,6 +294,11 @@ void Simulation::restore(ArchiveReader& in) {
   neighbours_->restore(in);
   assembler_->set_pairs(static_cast<int>(x_.size()), neighbours_->pairs(), true);
   assembler_->restore_histories(in);
+}
+
+double Simulation::velocity_correlation() const {
+  const double now = velocity_.squaredNorm(), before = previous_velocity_.squaredNorm();
+  return now > 0 && before > 0 ? velocity_.dot(previous_velocity_) / std::sqrt(now * before) : 1.0;
 }
 
 void Simulation::move(double dt) {

@@ -35,6 +35,10 @@ struct StepReport {
   int newton_iterations = 0;
   SolveStats solve;
   double max_overlap = 0;  // largest base-sphere overlap -h over listed pairs at the start of the step
+  // V'·V'_prev / (|V'| |V'_prev|), the non-affine velocities (translations and rotations, a ~ 1) of this and
+  // the last step. Resolved overdamped motion changes little within a step (≈ 1); a step past what its
+  // linearised contacts resolve alternates between two motions and drives it negative. 1 on the first step.
+  double velocity_correlation = 1;
 };
 
 class Simulation {
@@ -103,12 +107,13 @@ class Simulation {
   bool shorten_step(StepReport& report);
   void solve_stress_controlled(StepReport& report);
   void move(double dt);
+  double velocity_correlation() const;
 
   Scene scene_;
   LeesEdwardsBox box_;
   std::vector<Vec3> x_;
   std::vector<double> a_;
-  Eigen::VectorXd velocity_;
+  Eigen::VectorXd velocity_, previous_velocity_;
   double strain_ = 0, time_ = 0, shear_rate_ = 0;
   long step_ = 0;
   long analyses_ = 0;

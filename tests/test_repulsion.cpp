@@ -52,3 +52,40 @@ TEST_CASE("two spheres under a load settle at the analytic gap at 100x the expli
   const testing::PairRun explicit_run = press_pair(scene, Scheme::explicit_, 100 * dt_limit, load, 60);
   CHECK(explicit_run.diverged);
 }
+
+// The step-to-step velocity correlation of StepReport (a run-time sign of an unresolved stiff mode): with
+// dt k/R between 1 and 2 the explicit step stays stable but overshoots the equilibrium every step, so the
+// symmetric pair's velocity (u, -u) changes sign each step and the correlation is -1 exactly. The implicit
+// step at 100x the limit, started inside the equilibrium gap, approaches it monotonically, +1: the law is
+// convex, so its tangent at x^n lies below it and each linearised step stops short of h_eq.
+TEST_CASE("velocity correlation: -1 for an overshooting explicit step, +1 for the implicit one", "[repulsion][implicit]") {
+  const double load = 0.3;
+  const double h_eq = 0.02 + 0.04 * std::log(1.0 / load);
+  const double dt_limit = testing::explicit_limit(h_eq, load / 0.04);
+  auto correlations = [&](Scheme scheme, double dt, int steps) {
+    Scene scene = testing::lubrication_repulsion_scene();
+    scene.time.scheme = scheme;
+    scene.time.dt = dt;
+    Configuration c;
+    c.box = Vec3(40, 40, 40);
+    c.positions = {Vec3(10, 20, 20), Vec3(12 + h_eq - 2e-3, 20, 20)};
+    c.radii = {1.0, 1.0};
+    Simulation sim(scene, c);
+    sim.set_shear_rate(0.0);
+    sim.set_external_forces({Vec3(load, 0, 0), Vec3(-load, 0, 0)});
+    std::vector<double> out;
+    for (int k = 0; k < steps; ++k) out.push_back(sim.step().velocity_correlation);
+    return out;
+  };
+  const std::vector<double> overshooting = correlations(Scheme::explicit_, 0.75 * dt_limit, 12);
+  CHECK(overshooting[0] == 1.0);  // no previous step
+  for (std::size_t k = 1; k < overshooting.size(); ++k) {
+    INFO("explicit step " << k);
+    CHECK(overshooting[k] == Approx(-1.0).margin(1e-12));
+  }
+  const std::vector<double> implicit = correlations(Scheme::implicit, 100 * dt_limit, 4);
+  for (std::size_t k = 1; k < implicit.size(); ++k) {
+    INFO("implicit step " << k);
+    CHECK(implicit[k] == Approx(1.0).margin(1e-12));
+  }
+}

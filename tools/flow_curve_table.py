@@ -6,7 +6,7 @@ import os
 import sys
 
 COLUMNS = ["eta_r/total", "eta_r/hydrodynamic", "eta_r/contact", "eta_r/noncontact",
-           "microstructure/contact_number", "microstructure/sliding_fraction"]
+           "microstructure/contact_number", "microstructure/sliding_fraction", "velocity/reversal_fraction"]
 
 
 def main(out):
