@@ -37,10 +37,9 @@ PairResponse AsperityContact::evaluate(const PairGeometry& g, const PairKinemati
   const double lambda_c = p_.asperity_height > 0 ? g.h / p_.asperity_height : 0.0;
   history.mu = friction_coefficient(p_.friction, X, lambda_c);
   const double limit = history.mu * now.force;
-  if (p_.kt * history.spring.norm() > limit) {
-    history.spring *= limit / (p_.kt * history.spring.norm());
-    history.sliding = true;
-  }
+  // A spring beyond the cap of the new normal force is brought back to it; whether the contact slides is
+  // decided by the end-of-step spring alone (advance), so a contact that advance found sticking stays so.
+  if (p_.kt * history.spring.norm() > limit) history.spring *= limit / (p_.kt * history.spring.norm());
   if (history.sliding) {
     // Sliding: the full Coulomb force along the spring, explicit (DESIGN §5 return mapping).
     const double length = history.spring.norm();
@@ -59,10 +58,21 @@ bool AsperityContact::advance(const PairGeometry& g, const PairKinematics& solve
                               ContactHistory& history) const {
   if (!history.in_contact) return false;
   const bool was_sliding = history.sliding;
-  history.spring += dt * solved.tangential;
-  rotate_into_plane(history.spring, g.n);
   const double end_force = std::max(0.0, r.normal_force - dt * r.normal_stiffness * solved.normal);
   const double limit = history.mu * end_force;
+  // A sliding contact whose slip ran against its Coulomb force (along ξ_t) this step passed through zero
+  // slip, where the continuous law sticks. The end-of-step spring cannot show it: one step's slip dt|w| is far
+  // beyond the elastic range μF_n/k_t of a stiff spring, so the trial spring points the other way and is still
+  // beyond the cap, and the force flips every step. Restart it sticking from the spring at the reversal;
+  // the implicit spring then takes up what the balance needs, and slides again if that exceeds μF_n.
+  if (was_sliding && solved.tangential.dot(history.spring) < 0) {
+    history.sliding = false;
+    const double held = p_.kt * history.spring.norm();
+    if (held > limit) history.spring *= limit / held;
+    return true;
+  }
+  history.spring += dt * solved.tangential;
+  rotate_into_plane(history.spring, g.n);
   const double trial = p_.kt * history.spring.norm();
   history.sliding = trial > limit;
   if (history.sliding && trial > 0) history.spring *= limit / trial;

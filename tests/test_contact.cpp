@@ -90,6 +90,41 @@ TEST_CASE("a driven contact sticks below μF_n and slides above it with |F_t| ca
   }
 }
 
+// A contact that slides and then loses its drive below μF_n must stick again. With a stiff spring
+// (k_t = k_n/δ_c) the slip of one step, dt |w| ~ 1e-3, is far beyond the elastic range μF_n/k_t ~ 1e-6: the
+// return mapping on the end-of-step spring alone then flips the Coulomb force every step (the slip reverses,
+// the trial spring points the other way and is still beyond the cap), a two-step chatter. The slip reversing
+// against the friction is the discrete sign that the continuous slip passed through zero, where it sticks.
+TEST_CASE("a sliding contact whose drive drops below μF_n sticks instead of chattering", "[contact][friction]") {
+  const double normal_load = 10.0, mu = 0.5, kt = 1000.0 / 5e-4;
+  Scene scene = contact_scene(FrictionLaw::constant, mu);
+  scene.time.dt = 1e-3;
+  Simulation sim(scene, two_spheres(0.005));
+  sim.set_shear_rate(0.0);
+  sim.set_external_load(testing::squeeze_and_shear(normal_load, 8.0));
+  for (int k = 0; k < 100; ++k) sim.step();
+  REQUIRE(sim.assembler().history(0)->sliding);
+  const double tangential_load = 3.0;
+  sim.set_external_load(testing::squeeze_and_shear(normal_load, tangential_load));
+  int reversals = 0;
+  for (int k = 0; k < 100; ++k) reversals += sim.step().velocity_correlation < 0;
+  const Assembler& a = sim.assembler();
+  const ContactHistory* h = a.history(0);
+  const double slip = pair_kinematics(a.geometry(0), a.gather(0, sim.velocity())).tangential.norm();
+  const double fastest = sim.velocity().cwiseAbs().maxCoeff();
+  const double fn = a.end_of_step_force(contact_index(sim), 0, sim.velocity(), Assembler::ForcePart::normal)
+                        .segment<3>(6)
+                        .dot(a.geometry(0).n);
+  INFO("reversing steps " << reversals << ", slip velocity " << slip << ", fastest " << fastest << ", |F_t| "
+                          << kt * h->spring.norm() << ", F_n " << fn);
+  CHECK_FALSE(h->sliding);
+  CHECK(reversals <= 1);  // the step in which the slip stops may reverse; none after it
+  // The sliding phase turned the pair, so the fixed load now also turns it as a rigid body (the rolling mode
+  // of the test above); stuck means the contact points move together up to the spring's elastic creep.
+  CHECK(slip < 1e-5 * fastest);
+  CHECK(kt * h->spring.norm() <= mu * fn * (1 + 1e-9));
+}
+
 TEST_CASE("rotating a pair rigidly keeps |ξ_t| and keeps ξ_t in the tangent plane", "[contact]") {
   AsperityContactParameters p;
   p.friction.law = FrictionLawKind::constant;

@@ -145,14 +145,16 @@ StiffRun run_stiff_friction(const std::string& sliding, double dt) {
 }
 }  // namespace
 
-TEST_CASE("at k_n = 1e5 implicit sliding runs at 20x the step where explicit μF_n diverges", "[contact][friction][gmres]") {
+// This was 20x (1e-4) while sliding contacts could not stick again (the chatter of test_contact.cpp): the
+// faster motion of the frictional contacts that now stick leaves implicit sliding 2x.
+TEST_CASE("at k_n = 1e5 implicit sliding runs at the step where explicit μF_n diverges", "[contact][friction][gmres]") {
   const StiffRun small_explicit = run_stiff_friction("explicit", 5e-6);
   INFO("explicit, dt 5e-6: " << small_explicit.message);
   CHECK_FALSE(small_explicit.diverged);
-  const StiffRun large_explicit = run_stiff_friction("explicit", 1e-4);
+  const StiffRun large_explicit = run_stiff_friction("explicit", 1e-5);
   CHECK(large_explicit.diverged);
-  const StiffRun large_implicit = run_stiff_friction("implicit", 1e-4);
-  INFO("implicit, dt 1e-4: " << large_implicit.message << ", worst overlap " << large_implicit.worst_overlap);
+  const StiffRun large_implicit = run_stiff_friction("implicit", 1e-5);
+  INFO("implicit, dt 1e-5: " << large_implicit.message << ", worst overlap " << large_implicit.worst_overlap);
   CHECK_FALSE(large_implicit.diverged);
   CHECK(large_implicit.worst_overlap < 0.01);
 }
