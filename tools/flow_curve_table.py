@@ -1,24 +1,39 @@
 #!/usr/bin/python3
-"""Markdown table of a flow curve from OUT/rate_*/summary.json: η_r (mean ± standard error) by contribution."""
+"""Markdown table of a flow curve from OUT/rate_*/summary.json: η_r (mean ± standard error) by contribution.
+
+    tools/flow_curve_table.py OUT                      # the table of one tools/flow_curve.sh directory
+    tools/flow_curve_table.py --csv CSV OUT [OUT ...]  # several, as a scan-style CSV for plot_flow_curve.py
+
+The CSV has the layout of `stribeck scan`'s scan.csv (point, the varied keys contact.kn and flow.shear_rate,
+status, <observable>/mean and /error), so that tools/plot_flow_curve.py draws one line per k_n.
+"""
+import argparse
+import csv
 import glob
 import json
 import os
-import sys
+import tomllib
 
 COLUMNS = ["eta_r/total", "eta_r/hydrodynamic", "eta_r/contact", "eta_r/noncontact",
            "microstructure/contact_number", "microstructure/sliding_fraction", "velocity/reversal_fraction"]
 
 
-def main(out):
+def runs(out):
     rows = []
     for path in glob.glob(os.path.join(out, "rate_*", "summary.json")):
         with open(path) as f:
-            rows.append(json.load(f))
-    rows.sort(key=lambda d: d["shear_rate"])
+            summary = json.load(f)
+        with open(os.path.join(os.path.dirname(path), "scene.toml"), "rb") as f:
+            summary["scene"] = tomllib.load(f)
+        rows.append(summary)
+    return sorted(rows, key=lambda d: d["shear_rate"])
+
+
+def print_table(out):
     head = ["γ̂", "status"] + [c.split("/")[-1] for c in COLUMNS] + ["steps/strain", "s/strain"]
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))
-    for d in rows:
+    for d in runs(out):
         a = d["averages"]
         cells = [f"{d['shear_rate']:g}", d["status"]]
         for c in COLUMNS:
@@ -28,5 +43,33 @@ def main(out):
         print("| " + " | ".join(cells) + " |")
 
 
+def write_csv(path, outs):
+    fields = ["point", "contact.kn", "flow.shear_rate", "status"]
+    fields += [f"{c}/{what}" for c in COLUMNS for what in ("mean", "error")]
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields)
+        w.writeheader()
+        for out in outs:
+            for d in runs(out):
+                row = {"point": f"{out}:{d['shear_rate']:g}", "contact.kn": d["scene"]["contact"]["kn"],
+                       "flow.shear_rate": d["shear_rate"], "status": d["status"]}
+                for c in COLUMNS:
+                    for what in ("mean", "error"):
+                        row[f"{c}/{what}"] = d["averages"].get(c, {}).get(what, "")
+                w.writerow(row)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--csv", help="write the runs of every OUT as one scan-style CSV instead")
+    parser.add_argument("out", nargs="+")
+    args = parser.parse_args()
+    if args.csv:
+        write_csv(args.csv, args.out)
+    else:
+        for out in args.out:
+            print_table(out)
+
+
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main()
