@@ -18,10 +18,7 @@ nlohmann::json mean_error_json(const std::vector<double>& strains, const std::ve
   return {{"mean", m.mean}, {"error", m.error}, {"samples", m.samples}, {"error_converged", m.converged}};
 }
 
-// A steady state in which more than this share of the steps reverse the velocity of the last one is an
-// artefact of the step, not a flow: resolved runs measured none, the contact oscillation of README "Known
-// problems" reverses 70-100 % of its steps.
-constexpr double kReversalWarning = 0.2;
+}  // namespace
 
 nlohmann::json run_warnings(const nlohmann::json& averages) {
   nlohmann::json warnings = nlohmann::json::array();
@@ -31,15 +28,12 @@ nlohmann::json run_warnings(const nlohmann::json& averages) {
     std::snprintf(text, sizeof text,
                   "the velocity reversed between successive steps in %.0f %% of the steady-state steps: the step "
                   "is too long for the contacts it resolves and the averages are biased. Use "
-                  "contact.newton_iterations = 2 with contact.fixed_point_passes = 1, or a smaller "
-                  "time.max_displacement",
+                  "contact.fixed_point_passes = 1 or a smaller time.max_displacement",
                   100 * (*reversals)["mean"].get<double>());
     warnings.push_back(text);
   }
   return warnings;
 }
-
-}  // namespace
 
 nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const ObservableRecorder& rec,
                             const RunOutcome& outcome, double wall_seconds) {

@@ -1,0 +1,29 @@
+// summary.json's warnings: the contract of run_warnings on the steady-state averages.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "engine/run_summary.hpp"
+
+using namespace stribeck;
+
+namespace {
+nlohmann::json averages_with_reversals(double fraction) {
+  nlohmann::json a;
+  a["velocity/reversal_fraction"] = {{"mean", fraction}, {"error", 0.0}};
+  return a;
+}
+}  // namespace
+
+TEST_CASE("a steady state whose velocity reverses in more than 20 % of its steps is warned about", "[summary]") {
+  CHECK(run_warnings(averages_with_reversals(0.0)).empty());
+  CHECK(run_warnings(averages_with_reversals(kReversalWarning)).empty());
+  const nlohmann::json w = run_warnings(averages_with_reversals(0.73));
+  REQUIRE(w.size() == 1);
+  const std::string text = w[0].get<std::string>();
+  CHECK(text.find("73 %") != std::string::npos);
+  CHECK(text.find("contact.fixed_point_passes") != std::string::npos);
+  // No steady-state sample (a run stopped before steady_from) and older summaries without the series.
+  CHECK(run_warnings(averages_with_reversals(std::nan(""))).empty());
+  CHECK(run_warnings(nlohmann::json::object()).empty());
+}
