@@ -1,6 +1,7 @@
 #include "engine/observables.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include "engine/microstructure.hpp"
 
@@ -92,7 +93,13 @@ std::map<std::string, double> ObservableRecorder::close_interval(const Simulatio
   strains_.push_back(sim.strain());
   steps_.push_back(double(sim.steps()));
   times_.push_back(sim.time());
-  for (const auto& [name, v] : out) series_[name].push_back(v);
+  for (const auto& [name, v] : out) {
+    // An observable the run's checkpoint did not know (one written by an older version) starts with gaps,
+    // so that every series stays aligned with the sample strains for the restart replay.
+    std::vector<double>& series = series_[name];
+    series.resize(strains_.size() - 1, std::numeric_limits<double>::quiet_NaN());
+    series.push_back(v);
+  }
   sums_.clear();
   weight_ = 0;
   steps_in_interval_ = 0;
