@@ -94,8 +94,8 @@ std::map<std::string, double> ObservableRecorder::close_interval(const Simulatio
   steps_.push_back(double(sim.steps()));
   times_.push_back(sim.time());
   for (const auto& [name, v] : out) {
-    // An observable the run's checkpoint did not know (one written by an older version) starts with gaps,
-    // so that every series stays aligned with the sample strains for the restart replay.
+    // An observable that starts late (absent from earlier intervals) is padded with gaps, so that every
+    // series stays aligned with the sample strains for the restart replay.
     std::vector<double>& series = series_[name];
     series.resize(strains_.size() - 1, std::numeric_limits<double>::quiet_NaN());
     series.push_back(v);

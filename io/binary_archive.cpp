@@ -10,7 +10,8 @@ namespace stribeck {
 
 namespace {
 // 2: the recorder also carries the implicit-sliding GMRES count.
-const std::string kMagic = "STRIBECK-CHECKPOINT-2";
+// 3: contacts stick again after a slip reversal (session 5); a state saved before describes the other law.
+const std::string kMagic = "STRIBECK-CHECKPOINT-3";
 constexpr std::size_t kMaxSize = std::size_t(1) << 34;  // guards against reading garbage as a length
 }  // namespace
 
@@ -72,7 +73,9 @@ void ArchiveWriter::commit() {
 
 ArchiveReader::ArchiveReader(const std::string& path) : path_(path), in_(path, std::ios::binary) {
   if (!in_) throw std::runtime_error("cannot open checkpoint '" + path + "'");
-  if (get_string() != kMagic) throw std::runtime_error("'" + path + "' is not a Stribeck checkpoint of this version");
+  if (get_string() != kMagic)
+    throw std::runtime_error("'" + path + "' is not a checkpoint of this version of Stribeck (" + kMagic +
+                             "); a run cannot continue across versions: remove it, or choose another directory");
 }
 
 void ArchiveReader::raw(void* p, std::size_t n) {

@@ -140,6 +140,7 @@ TEST_CASE("SIGTERM stops a run cleanly with a checkpoint; rerunning finishes it"
 #include "engine/run_checkpoint.hpp"
 #include "engine/simulation.hpp"
 #include "io/scene_reader.hpp"
+#include "io/binary_archive.hpp"
 
 TEST_CASE("a run branched from a checkpoint continues the parent's state bitwise, with its own settings", "[checkpoint]") {
   using namespace stribeck;
@@ -183,4 +184,20 @@ TEST_CASE("a run branched from a checkpoint continues the parent's state bitwise
   Simulation wrong(other, initial_configuration(other));
   CHECK_THROWS_WITH(branch_from_checkpoint(other, wrong), Catch::Contains("particles.checkpoint"));
   fs::remove_all(dir);
+}
+
+// A checkpoint of another version (here the header of version 2, before contacts could stick again after a
+// slip reversal) is refused with the file named, never read as this version's state.
+TEST_CASE("a checkpoint written by another version is refused, naming the file", "[checkpoint]") {
+  using namespace stribeck;
+  const std::string path = (fs::temp_directory_path() / ("stribeck_old_" + std::to_string(getpid()) + ".bin")).string();
+  {
+    std::ofstream out(path, std::ios::binary);
+    const std::string old = "STRIBECK-CHECKPOINT-2";
+    const std::int64_t n = static_cast<std::int64_t>(old.size());
+    out.write(reinterpret_cast<const char*>(&n), sizeof n);
+    out.write(old.data(), n);
+  }
+  CHECK_THROWS_WITH(ArchiveReader(path), Catch::Contains(path) && Catch::Contains("this version"));
+  fs::remove(path);
 }
