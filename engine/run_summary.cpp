@@ -23,13 +23,14 @@ nlohmann::json mean_error_json(const std::vector<double>& strains, const std::ve
 nlohmann::json run_warnings(const nlohmann::json& averages) {
   nlohmann::json warnings = nlohmann::json::array();
   const auto reversals = averages.find("velocity/reversal_fraction");
-  if (reversals != averages.end() && (*reversals)["mean"].get<double>() > kReversalWarning) {
+  const double fraction = reversals != averages.end() ? (*reversals)["mean"].get<double>() : 0.0;
+  if (fraction > kReversalWarning) {
     char text[400];
     std::snprintf(text, sizeof text,
                   "the velocity reversed between successive steps in %.0f %% of the steady-state steps: the step "
                   "is too long for the contacts it resolves and the averages are biased. Use "
                   "contact.fixed_point_passes = 1 or a smaller time.max_displacement",
-                  100 * (*reversals)["mean"].get<double>());
+                  100 * fraction);
     warnings.push_back(text);
   }
   return warnings;

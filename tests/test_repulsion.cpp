@@ -62,20 +62,11 @@ TEST_CASE("velocity correlation: -1 for an overshooting explicit step, +1 for th
   const double load = 0.3;
   const double h_eq = 0.02 + 0.04 * std::log(1.0 / load);
   const double dt_limit = testing::explicit_limit(h_eq, load / 0.04);
+  const Scene scene = testing::lubrication_repulsion_scene();
   auto correlations = [&](Scheme scheme, double dt, int steps) {
-    Scene scene = testing::lubrication_repulsion_scene();
-    scene.time.scheme = scheme;
-    scene.time.dt = dt;
-    Configuration c;
-    c.box = Vec3(40, 40, 40);
-    c.positions = {Vec3(10, 20, 20), Vec3(12 + h_eq - 2e-3, 20, 20)};
-    c.radii = {1.0, 1.0};
-    Simulation sim(scene, c);
-    sim.set_shear_rate(0.0);
-    sim.set_external_forces({Vec3(load, 0, 0), Vec3(-load, 0, 0)});
-    std::vector<double> out;
-    for (int k = 0; k < steps; ++k) out.push_back(sim.step().velocity_correlation);
-    return out;
+    const testing::PairRun run = testing::press_pair(scene, scheme, dt, load, steps, h_eq - 2e-3);
+    REQUIRE_FALSE(run.diverged);
+    return run.velocity_correlations;
   };
   const std::vector<double> overshooting = correlations(Scheme::explicit_, 0.75 * dt_limit, 12);
   CHECK(overshooting[0] == 1.0);  // no previous step

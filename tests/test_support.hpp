@@ -7,6 +7,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <string>
+#include <vector>
 
 #include "assembly/pair_block.hpp"
 #include "engine/interactions.hpp"
@@ -34,6 +35,7 @@ struct PairRun {
   bool diverged = false;
   std::string message;
   double gap = 0;
+  std::vector<double> velocity_correlations;  // StepReport::velocity_correlation of every step taken
 };
 
 // Two unit spheres on the x axis, surface gap `gap0`, pushed together by ±load, no shear, fixed dt.
@@ -49,7 +51,7 @@ inline PairRun press_pair(Scene scene, Scheme scheme, double dt, double load, in
   sim.set_external_forces({Vec3(load, 0, 0), Vec3(-load, 0, 0)});
   PairRun out;
   try {
-    for (int k = 0; k < steps; ++k) sim.step();
+    for (int k = 0; k < steps; ++k) out.velocity_correlations.push_back(sim.step().velocity_correlation);
   } catch (const DivergenceError& e) {
     out.diverged = true;
     out.message = e.what();
