@@ -55,6 +55,7 @@ void ObservableRecorder::add_step(const Simulation& sim, const StepReport& repor
   accumulate("shear_rate", rate, w);
   // Solver cost and step-to-step velocity correlation, unweighted: means over steps, not over time.
   per_step_sums_["solver/iterations"] += report.solve.iterations;
+  per_step_sums_["solver/factorizations"] += report.factorizations;
   // Every interval, zero included: the series must stay aligned with the sample strains (restart replay).
   per_step_sums_["solver/outer_iterations"] += report.solve.outer_iterations;
   per_step_sums_["solver/seconds_per_step"] +=

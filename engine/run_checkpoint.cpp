@@ -7,7 +7,7 @@
 
 namespace stribeck {
 
-void write_checkpoint(const Scene& scene, const Simulation& sim, const ObservableRecorder& rec, const Schedule& s) {
+void write_checkpoint(const Scene& scene, Simulation& sim, const ObservableRecorder& rec, const Schedule& s) {
   ArchiveWriter out(scene.output.directory + "/" + kCheckpointFile);
   out.put(scene.resolved_toml);
   sim.save(out);
@@ -17,6 +17,7 @@ void write_checkpoint(const Scene& scene, const Simulation& sim, const Observabl
   out.put(s.next_checkpoint);
   out.put(s.snapshots);
   out.commit();
+  sim.start_solver_afresh();
 }
 
 // True when a checkpoint of this very scene was found and restored.

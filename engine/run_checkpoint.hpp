@@ -17,7 +17,9 @@ struct Schedule {
   std::int64_t snapshots = 1;  // frames in the results file, the initial one included
 };
 
-void write_checkpoint(const Scene& scene, const Simulation& sim, const ObservableRecorder& rec, const Schedule& s);
+// Also restarts the solver's state (a kept factor), which a checkpoint cannot hold, so that resuming from
+// it repeats the uninterrupted run bitwise.
+void write_checkpoint(const Scene& scene, Simulation& sim, const ObservableRecorder& rec, const Schedule& s);
 // True when a checkpoint of this very scene was found and restored; a checkpoint of another scene throws.
 bool restore_checkpoint(const Scene& scene, Simulation& sim, ObservableRecorder& rec, Schedule& s);
 // particles.checkpoint: a new run from another run's state. The simulation is restored and its clock

@@ -67,6 +67,7 @@ void Simulation::solve_into(StepReport& report) {
   seconds_.analysis += report.solve.seconds_analysis;
   seconds_.factorization += report.solve.seconds_factorization;
   seconds_.solve += report.solve.seconds_solve;
+  if (report.solve.factorized) ++report.factorizations;
   if (report.solve.analyzed) {
     report.analyzed = true;
     ++analyses_;
@@ -85,7 +86,9 @@ SolveStats Simulation::solve_system(const Eigen::VectorXd& b, Eigen::VectorXd& x
     out.setZero();
     const SolveStats inner = solver_->solve_again(A, in.data(), out.data());
     stats.seconds_solve += inner.seconds_solve;
+    stats.seconds_factorization += inner.seconds_factorization;
     stats.iterations += inner.iterations;
+    stats.factorized = stats.factorized || inner.factorized;  // at most one factorization per matrix
   };
   // A tenth of the divergence limit, so that a converged solve never trips check_step.
   const GmresResult g = flexible_gmres(apply, precondition, b, x, 0.1 * scene_.solver.residual_limit,
@@ -121,6 +124,8 @@ void Simulation::solve_stress_controlled(StepReport& report) {
   report.solve = solve_system(b0, v0, false);
   const SolveStats second = solve_system(b1, v1, true);
   report.solve.seconds_solve += second.seconds_solve;
+  report.solve.seconds_factorization += second.seconds_factorization;
+  report.solve.factorized = report.solve.factorized || second.factorized;
   report.solve.iterations += second.iterations;
   report.solve.outer_iterations += second.outer_iterations;
   report.solve.converged = report.solve.converged && second.converged;

@@ -33,6 +33,7 @@ struct StepReport {
   int fixed_point_passes = 0;
   int retries = 0;  // adaptive step redone at a smaller dt
   int newton_iterations = 0;
+  int factorizations = 0;  // over every solve of the step (passes, Newton, retries)
   SolveStats solve;
   double max_overlap = 0;  // largest base-sphere overlap -h over listed pairs at the start of the step
   // V'·V'_prev / (|V'| |V'_prev|), the non-affine velocities (translations and rotations, a ~ 1) of this and
@@ -72,6 +73,8 @@ class Simulation {
   const Assembler& assembler() const { return *assembler_; }
   const NeighbourList& neighbours() const { return *neighbours_; }
   std::string solver_description() const { return solver_->describe(); }
+  // At a checkpoint: the solver keeps nothing a resumed run would not have (LinearSolver::start_afresh).
+  void start_solver_afresh() { solver_->start_afresh(); }
   long analyses() const { return analyses_; }
 
   // Everything the next step depends on, bitwise (issue 5): positions, velocities, strain and offset,

@@ -26,6 +26,8 @@ std::unique_ptr<LinearSolver> make_solver(const SolverSection& s) {
   CholmodOptions o;
   o.ordering = s.ordering == Ordering::metis ? CholmodOptions::Ordering::metis : CholmodOptions::Ordering::amd;
   o.supernodal = s.supernodal;
+  o.reuse_iterations = s.reuse_factor_iterations;
+  o.reuse_rtol = s.reuse_factor_rtol;
   return std::make_unique<CholmodSolver>(o);
 }
 

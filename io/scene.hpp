@@ -98,6 +98,13 @@ struct SolverSection {
   bool supernodal = true;
   int threads = 1;                 // OpenMP and BLAS threads (DESIGN §7: 1 measured fastest)
   double residual_limit = 1e-8;    // a solve whose relative residual exceeds this stops the run
+  // CHOLMOD: > 0 keeps the factor across steps of one pattern as a CG preconditioner, and factorizes again
+  // only when CG has not reached reuse_factor_rtol within this many iterations. 0 = factorize every solve.
+  // 30: where contacts are absent CG takes ~17 iterations to 1e-12 (1.7x faster runs); a failed attempt
+  // costs about one factorization, and attempts back off after one (3 % slower in contact-dominated flow).
+  int reuse_factor_iterations = 30;
+  // Near the direct solve's own residual (1e-15), so that reuse changes results only at round-off level.
+  double reuse_factor_rtol = 1e-12;
   // PETSc backend (DESIGN §7); ignored by CHOLMOD. Type names are checked by PETSc when the solver is made.
   std::string ksp = "cg";          // any KSPType
   std::string pc = "icc";          // any PCType: pbjacobi, jacobi, icc, bjacobi (ICC blocks), gamg, hypre, cholesky, ...

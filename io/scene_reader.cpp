@@ -585,6 +585,8 @@ Schema<SolverSection> solver_schema() {
       flag("supernodal", &V::supernodal),
       integer("threads", &V::threads, 1),
       real("residual_limit", &V::residual_limit, above(0)),
+      integer("reuse_factor_iterations", &V::reuse_factor_iterations, 0),
+      real("reuse_factor_rtol", &V::reuse_factor_rtol, between(0, true, 1, true)),
       text("ksp", &V::ksp, true),
       text("pc", &V::pc, true),
       real("rtol", &V::rtol, between(0, true, 1, true)),
@@ -606,6 +608,9 @@ Schema<SolverSection> solver_schema() {
     if (v.backend == SolverBackend::petsc && v.rtol > v.residual_limit)
       c.fail("rtol", toml_float(v.rtol),
              "must be <= solver.residual_limit (" + shortest(v.residual_limit) + ") with solver.backend = \"petsc\"");
+    if (v.backend == SolverBackend::cholmod && v.reuse_factor_iterations > 0 && v.reuse_factor_rtol > v.residual_limit)
+      c.fail("reuse_factor_rtol", toml_float(v.reuse_factor_rtol),
+             "must be <= solver.residual_limit (" + shortest(v.residual_limit) + ") while solver.reuse_factor_iterations > 0");
   };
   return s;
 }

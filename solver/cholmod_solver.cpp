@@ -2,9 +2,12 @@
 
 #include <cholmod.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <stdexcept>
+
+#include "solver/preconditioned_cg.hpp"
 
 namespace stribeck {
 
@@ -52,7 +55,8 @@ CholmodSolver::~CholmodSolver() {
 
 std::string CholmodSolver::describe() const {
   return std::string("cholmod ") + (options_.supernodal ? "supernodal" : "simplicial") + " " +
-         (options_.ordering == CholmodOptions::Ordering::metis ? "metis" : "amd");
+         (options_.ordering == CholmodOptions::Ordering::metis ? "metis" : "amd") +
+         (options_.reuse_iterations > 0 ? ", factor reused for CG (<= " + std::to_string(options_.reuse_iterations) + " iterations)" : "");
 }
 
 void CholmodSolver::free_factor() {
@@ -73,14 +77,29 @@ void CholmodSolver::analyze(const SymmetricCsc& A, bool supernodal) {
 
 SolveStats CholmodSolver::solve(const SymmetricCsc& A, const double* b, double* x) {
   SolveStats stats;
+  const bool pattern_kept =
+      factor_ && A.pattern_version == analyzed_version_ && analyzed_supernodal_ == options_.supernodal;
+  if (pattern_kept && options_.reuse_iterations > 0) {
+    if (solves_to_skip_ > 0) {
+      --solves_to_skip_;
+    } else {
+      factor_is_of_last_matrix_ = false;
+      if (solve_on_kept_factor(A, b, x, stats)) return stats;
+    }
+  }
   auto t0 = Clock::now();
-  if (!factor_ || A.pattern_version != analyzed_version_ || analyzed_supernodal_ != options_.supernodal) {
+  if (!pattern_kept) {
     analyze(A, options_.supernodal);
     stats.analyzed = true;
   }
   stats.seconds_analysis = seconds_since(t0);
+  factorize(A, stats);
+  back_substitute(A, b, x, stats);
+  return stats;
+}
 
-  t0 = Clock::now();
+void CholmodSolver::factorize(const SymmetricCsc& A, SolveStats& stats) {
+  const auto t0 = Clock::now();
   cholmod_sparse view = view_of(A);
   int ok = cholmod_factorize(&view, factor_, common_);
   if (!ok || common_->status != CHOLMOD_OK) {
@@ -97,33 +116,75 @@ SolveStats CholmodSolver::solve(const SymmetricCsc& A, const double* b, double* 
       throw std::runtime_error("cholmod_factorize failed: matrix not positive definite (status " +
                                std::to_string(common_->status) + ", column " + std::to_string(factor_->minor) + ")");
   }
-  stats.seconds_factorization = seconds_since(t0);
+  stats.factorized = true;
+  factor_is_of_last_matrix_ = true;
+  stats.seconds_factorization += seconds_since(t0);
+}
 
-  back_substitute(A, b, x, stats);
-  return stats;
+void CholmodSolver::start_afresh() {
+  free_factor();
+  factor_is_of_last_matrix_ = false;
+  solves_to_skip_ = 0;
+  skip_after_failure_ = 1;
 }
 
 SolveStats CholmodSolver::solve_again(const SymmetricCsc& A, const double* b, double* x) {
   if (!factor_) return solve(A, b, x);
   SolveStats stats;
+  if (!factor_is_of_last_matrix_) {
+    if (solve_on_kept_factor(A, b, x, stats)) return stats;
+    factorize(A, stats);
+  }
   back_substitute(A, b, x, stats);
   return stats;
 }
 
+// CG on A with the factor of an earlier matrix as preconditioner. False (x undefined) when it did not reach
+// reuse_rtol in reuse_iterations, measured on the true residual: the caller factorizes A then.
+bool CholmodSolver::solve_on_kept_factor(const SymmetricCsc& A, const double* b, double* x, SolveStats& stats) {
+  const auto t0 = Clock::now();
+  const Eigen::Map<const Eigen::VectorXd> rhs(b, A.n);
+  Eigen::VectorXd solution(A.n);
+  const LinearMap apply = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) { A.multiply(in.data(), out.data()); };
+  const LinearMap precondition = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) {
+    apply_factor(in.data(), out.data());
+  };
+  const CgResult cg = preconditioned_cg(apply, precondition, rhs, solution, options_.reuse_rtol, options_.reuse_iterations);
+  stats.iterations += cg.iterations;
+  const double residual = cg.converged ? relative_residual(A, b, solution.data()) : 1.0;
+  stats.seconds_solve += seconds_since(t0);
+  if (!(residual <= options_.reuse_rtol)) {
+    // Where the matrix changes too fast (contacts: their stiff normal directions turn every step) every
+    // attempt would fail: back off, 1, 2, 4 ... 64 solves without one, so that the waste stays small.
+    solves_to_skip_ = skip_after_failure_;
+    skip_after_failure_ = std::min(2 * skip_after_failure_, kMaxSkippedSolves);
+    return false;
+  }
+  skip_after_failure_ = 1;
+  std::memcpy(x, solution.data(), sizeof(double) * A.n);
+  stats.relative_residual = residual;
+  return true;
+}
+
 void CholmodSolver::back_substitute(const SymmetricCsc& A, const double* b, double* x, SolveStats& stats) {
   const auto t0 = Clock::now();
+  apply_factor(b, x);
+  stats.seconds_solve += seconds_since(t0);
+  stats.relative_residual = relative_residual(A, b, x);
+}
+
+void CholmodSolver::apply_factor(const double* b, double* x) {
+  const int n = static_cast<int>(factor_->n);
   cholmod_dense rhs;
   std::memset(&rhs, 0, sizeof rhs);
-  rhs.nrow = rhs.d = rhs.nzmax = static_cast<size_t>(A.n);
+  rhs.nrow = rhs.d = rhs.nzmax = static_cast<size_t>(n);
   rhs.ncol = 1;
   rhs.x = const_cast<double*>(b);
   rhs.xtype = CHOLMOD_REAL;
   rhs.dtype = CHOLMOD_DOUBLE;
   if (!cholmod_solve2(CHOLMOD_A, factor_, &rhs, nullptr, &solution_, nullptr, &work_y_, &work_e_, common_))
     throw std::runtime_error("cholmod_solve2 failed (status " + std::to_string(common_->status) + ")");
-  std::memcpy(x, solution_->x, sizeof(double) * A.n);
-  stats.seconds_solve = seconds_since(t0);
-  stats.relative_residual = relative_residual(A, b, x);
+  std::memcpy(x, solution_->x, sizeof(double) * n);
 }
 
 }  // namespace stribeck

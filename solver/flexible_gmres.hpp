@@ -5,12 +5,9 @@
 // correction. The stopping test is on the true residual |b - M x| / |b|.
 #pragma once
 
-#include <Eigen/Dense>
-#include <functional>
+#include "solver/linear_map.hpp"
 
 namespace stribeck {
-
-using LinearMap = std::function<void(const Eigen::VectorXd& in, Eigen::VectorXd& out)>;
 
 struct GmresResult {
   int iterations = 0;

@@ -11,6 +11,7 @@ namespace stribeck {
 struct SolveStats {
   bool analyzed = false;       // symbolic analysis redone this call
   bool fell_back = false;      // supernodal factorization failed, simplicial used
+  bool factorized = false;     // a numerical factorization was done (direct backend)
   int iterations = 0;          // iterative backends
   int outer_iterations = 0;    // GMRES around this solver, for a non-symmetric system (implicit sliding)
   bool converged = true;       // false: the outer GMRES stopped short of its tolerance
@@ -28,6 +29,10 @@ class LinearSolver {
   virtual SolveStats solve(const SymmetricCsc& A, const double* b, double* x) = 0;
   // Another right-hand side for the matrix of the last solve(): a direct backend reuses its factor.
   virtual SolveStats solve_again(const SymmetricCsc& A, const double* b, double* x) { return solve(A, b, x); }
+  // Drop what is carried from one solve to the next (a kept factor or preconditioner), so that the next
+  // solve does what a new solver's first one would: a run resumed from a checkpoint taken here then
+  // repeats the uninterrupted run bit for bit.
+  virtual void start_afresh() {}
 };
 
 // |b - A x| / |b| (1 when b = 0 and x != 0 is not a solution; 0 when both vanish).

@@ -415,6 +415,7 @@ PetscSolver::~PetscSolver() {
 
 std::string PetscSolver::describe() const { return impl_->description; }
 long PetscSolver::matrix_builds() const { return impl_->matrix_builds; }
+void PetscSolver::start_afresh() { impl_->pc_current = false; }
 long PetscSolver::preconditioner_builds() const { return impl_->pc_builds; }
 std::pair<double, double> PetscSolver::extreme_singular_values() const {
   return {impl_->sigma_max, impl_->sigma_min};

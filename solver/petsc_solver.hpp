@@ -51,6 +51,7 @@ class PetscSolver final : public LinearSolver {
   std::string describe() const override;
   // Throws std::runtime_error, with PETSc's reason name, when the KSP does not converge.
   SolveStats solve(const SymmetricCsc& A, const double* b, double* x) override;
+  void start_afresh() override;
 
   long matrix_builds() const;       // pattern changes seen (the PETSc matrix was recreated)
   long preconditioner_builds() const;
