@@ -136,8 +136,10 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
     const auto values = rec.close_interval(sim);  // on every rank: the recorders must stay identical
     if (out) write_sample(*out, sim, rec, values);
   };
+  long checkpointed_step = -1;
   auto checkpoint = [&] {
     if (writer) write_checkpoint(scene, sim, rec, schedule);
+    checkpointed_step = sim.steps();
   };
   g_signal = 0;
   auto old_int = std::signal(SIGINT, request_stop);
@@ -174,6 +176,8 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
     if (!outcome.signal) {
       if (!rec.empty()) sample();
       outcome.completed = true;
+      // The final state, for branching (particles.checkpoint), unless the last periodic one is it.
+      if (sim.steps() != checkpointed_step) checkpoint();
     }
   } catch (const std::exception& e) {
     // Keep what the good steps measured; the failed step itself never reached the recorder. The last

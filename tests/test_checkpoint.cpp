@@ -137,6 +137,7 @@ TEST_CASE("SIGTERM stops a run cleanly with a checkpoint; rerunning finishes it"
 
 #include "engine/initial_configuration.hpp"
 #include "engine/observables.hpp"
+#include "engine/run.hpp"
 #include "engine/run_checkpoint.hpp"
 #include "engine/simulation.hpp"
 #include "io/scene_reader.hpp"
@@ -183,6 +184,26 @@ TEST_CASE("a run branched from a checkpoint continues the parent's state bitwise
   const Scene other = read_scene(kScene, {"output.directory=" + dir + "/other", checkpoint, "particles.count=61"});
   Simulation wrong(other, initial_configuration(other));
   CHECK_THROWS_WITH(branch_from_checkpoint(other, wrong), Catch::Contains("particles.checkpoint"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a completed run leaves a checkpoint of its final state, also between periodic ones", "[checkpoint]") {
+  using namespace stribeck;
+  const std::string dir = fresh_directory("final-checkpoint");
+  // 0.05 strain with checkpoints every 1: none is periodic, so the one found is the end-of-run one.
+  const Scene scene = read_scene(kScene, {"output.directory=" + dir, "flow.strain=0.05", "flow.steady_from=0",
+                                          "output.checkpoint_every=1"});
+  REQUIRE(run_scene(scene, false).completed);
+  REQUIRE(fs::exists(dir + "/checkpoint.bin"));
+  const long steps = summary(dir)["steps"];
+
+  Simulation uninterrupted(scene, initial_configuration(scene));
+  for (long k = 0; k < steps; ++k) uninterrupted.step();
+  const Scene branched = read_scene(kScene, {"output.directory=" + dir + "/branch", "particles.checkpoint=" + dir + "/checkpoint.bin"});
+  Simulation branch(branched, initial_configuration(branched));
+  branch_from_checkpoint(branched, branch);
+  CHECK(branch.positions() == uninterrupted.positions());
+  CHECK(branch.velocity() == uninterrupted.velocity());
   fs::remove_all(dir);
 }
 
