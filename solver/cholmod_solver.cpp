@@ -56,7 +56,9 @@ CholmodSolver::~CholmodSolver() {
 std::string CholmodSolver::describe() const {
   return std::string("cholmod ") + (options_.supernodal ? "supernodal" : "simplicial") + " " +
          (options_.ordering == CholmodOptions::Ordering::metis ? "metis" : "amd") +
-         (options_.reuse_iterations > 0 ? ", factor reused for CG (<= " + std::to_string(options_.reuse_iterations) + " iterations)" : "");
+         (options_.reuse_iterations > 0
+              ? ", factor reused for CG (<= " + std::to_string(options_.reuse_iterations) + " iterations)"
+              : "");
 }
 
 void CholmodSolver::free_factor() {
@@ -149,7 +151,8 @@ bool CholmodSolver::solve_on_kept_factor(const SymmetricCsc& A, const double* b,
   const LinearMap precondition = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) {
     apply_factor(in.data(), out.data());
   };
-  const CgResult cg = preconditioned_cg(apply, precondition, rhs, solution, options_.reuse_rtol, options_.reuse_iterations);
+  const CgResult cg =
+      preconditioned_cg(apply, precondition, rhs, solution, options_.reuse_rtol, options_.reuse_iterations);
   stats.iterations += cg.iterations;
   const double residual = cg.converged ? relative_residual(A, b, solution.data()) : 1.0;
   stats.seconds_solve += seconds_since(t0);

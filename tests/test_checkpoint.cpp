@@ -199,7 +199,8 @@ TEST_CASE("a completed run leaves a checkpoint of its final state, also between 
 
   Simulation uninterrupted(scene, initial_configuration(scene));
   for (long k = 0; k < steps; ++k) uninterrupted.step();
-  const Scene branched = read_scene(kScene, {"output.directory=" + dir + "/branch", "particles.checkpoint=" + dir + "/checkpoint.bin"});
+  const Scene branched =
+      read_scene(kScene, {"output.directory=" + dir + "/branch", "particles.checkpoint=" + dir + "/checkpoint.bin"});
   Simulation branch(branched, initial_configuration(branched));
   branch_from_checkpoint(branched, branch);
   CHECK(branch.positions() == uninterrupted.positions());
