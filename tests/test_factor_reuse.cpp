@@ -3,7 +3,10 @@
 // factor is factorized afresh rather than solved loosely.
 #include <catch2/catch.hpp>
 
+#include <Eigen/Cholesky>
+
 #include "solver/cholmod_solver.hpp"
+#include "solver/preconditioned_cg.hpp"
 #include "test_support.hpp"
 
 using namespace stribeck;
@@ -35,6 +38,27 @@ Eigen::VectorXd direct_solution(const SymmetricCsc& A, const Eigen::VectorXd& b)
 }
 
 }  // namespace
+
+TEST_CASE("preconditioned CG: n iterations for an n×n SPD system, one with the exact inverse", "[reuse]") {
+  const int n = 12;
+  const Eigen::MatrixXd M = Eigen::MatrixXd::Random(n, n);
+  const Eigen::MatrixXd A = M * M.transpose() + n * Eigen::MatrixXd::Identity(n, n);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0);
+  const Eigen::VectorXd exact = A.llt().solve(b);
+  const LinearMap apply = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) { out = A * in; };
+  const LinearMap identity = [](const Eigen::VectorXd& in, Eigen::VectorXd& out) { out = in; };
+  const LinearMap inverse = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) { out = A.llt().solve(in); };
+  Eigen::VectorXd x;
+  // In exact arithmetic CG terminates in at most n steps; round-off may cost a step or two here (κ ≈ 3).
+  const CgResult plain = preconditioned_cg(apply, identity, b, x, 1e-12, 100);
+  CHECK(plain.converged);
+  CHECK(plain.iterations <= n + 2);
+  CHECK((x - exact).norm() <= 1e-11 * exact.norm());
+  const CgResult preconditioned = preconditioned_cg(apply, inverse, b, x, 1e-12, 100);
+  CHECK(preconditioned.converged);
+  CHECK(preconditioned.iterations == 1);
+  CHECK((x - exact).norm() <= 1e-12 * exact.norm());
+}
 
 TEST_CASE("a kept CHOLMOD factor solves its own matrix in one CG iteration", "[cholmod][reuse]") {
   testing::AssembledSystem s(0.57, 300, 2.0, 1e-2);
