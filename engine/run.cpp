@@ -138,6 +138,9 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
   };
   long checkpointed_step = -1;
   auto checkpoint = [&] {
+    // The results file first: a checkpoint that counts a snapshot the file has not flushed would, after a
+    // SIGKILL, resume past a frame that is then lost (a snapshot and a checkpoint often share a step).
+    if (out) out->flush();
     if (writer) write_checkpoint(scene, sim, rec, schedule);
     checkpointed_step = sim.steps();
   };
