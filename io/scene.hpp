@@ -100,8 +100,9 @@ struct SolverSection {
   double residual_limit = 1e-8;    // a solve whose relative residual exceeds this stops the run
   // CHOLMOD: > 0 keeps the factor across steps of one pattern as a CG preconditioner, and factorizes again
   // only when CG has not reached reuse_factor_rtol within this many iterations. 0 = factorize every solve.
-  // 30: where contacts are absent CG takes ~17 iterations to 1e-12 (1.7x faster runs); a failed attempt
-  // costs about one factorization, and attempts back off after one (3 % slower in contact-dominated flow).
+  // 30: where contacts are absent CG takes ~17 iterations to 1e-12 (1.3-1.8x faster runs); a failed attempt
+  // costs about one factorization and attempts back off, but every checkpoint resets the back-off: measured
+  // 3-25 % slower in short contact-dominated runs (README, "Factor reuse").
   int reuse_factor_iterations = 30;
   // Near the direct solve's own residual (1e-15), so that reuse changes results only at round-off level.
   double reuse_factor_rtol = 1e-12;

@@ -608,9 +608,11 @@ Schema<SolverSection> solver_schema() {
     if (v.backend == SolverBackend::petsc && v.rtol > v.residual_limit)
       c.fail("rtol", toml_float(v.rtol),
              "must be <= solver.residual_limit (" + shortest(v.residual_limit) + ") with solver.backend = \"petsc\"");
-    if (v.backend == SolverBackend::cholmod && v.reuse_factor_iterations > 0 && v.reuse_factor_rtol > v.residual_limit)
+    const bool reusing = v.backend == SolverBackend::cholmod && v.reuse_factor_iterations > 0;
+    if (reusing && v.reuse_factor_rtol > v.residual_limit)
       c.fail("reuse_factor_rtol", toml_float(v.reuse_factor_rtol),
-             "must be <= solver.residual_limit (" + shortest(v.residual_limit) + ") while solver.reuse_factor_iterations > 0");
+             "must be <= solver.residual_limit (" + shortest(v.residual_limit) +
+                 ") while solver.reuse_factor_iterations > 0");
   };
   return s;
 }
