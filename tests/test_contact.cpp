@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "physics/asperity_contact.hpp"
+#include "physics/exponential_repulsion.hpp"
 #include "test_support.hpp"
 
 using namespace stribeck;
@@ -204,6 +205,46 @@ TEST_CASE("pressed into the non-DLVO barrier or into Hertz contact at 100x the e
     CHECK(implicit.gap == Approx(0.01 - delta).margin(1e-10));
     CHECK(testing::press_pair(scene, Scheme::explicit_, dt, load, 300, 0.03).diverged);
   }
+}
+
+// Why one linearised step holds opening pairs together (README, "Newton re-linearisation at the thickening
+// onset"): a pair inside the 10⁻³-thin non-DLVO barrier, pushed apart by it, is resisted by the barrier's own
+// tangent stiffness F/ℓ as if it were a spring, though the force decays e-fold every 10⁻³ of opening. The
+// backward-Euler gap solves Δh = dt m F(h + Δh) (m the pair's normal mobility, resistance at x^n); Newton
+// re-linearisation must converge to it, and the single linearised step stops far short of it.
+TEST_CASE("an opening pair in the non-DLVO barrier: one linearised step falls short, Newton reaches backward Euler",
+          "[contact][implicit][newton]") {
+  const double h0 = 0.012, dt = 1.0;
+  Scene scene = contact_scene(FrictionLaw::none);  // Newton lives in the contact section; the pair never touches
+  scene.nondlvo = ExponentialRepulsionSection{10.0, 1e-3, 0.01, 0.02, false};
+  const ExponentialRepulsionParameters barrier{10.0, 1e-3, 0.01, 0.02, false};
+  const Vec3 n(1, 0, 0);
+  Matrix12 R = resistance_block(n, lubrication_scalars(1.0, 1.0, h0, LubricationParameters{}));
+  for (int k = 0; k < 12; ++k) R(k, k) += (k % 6) < 3 ? 1.0 : 4.0 / 3.0;
+  const Vector12 b = normal_operator(n);
+  const double m = b.dot(R.ldlt().solve(b));
+  const ForceLaw f0 = exponential_repulsion(h0, 1, 1, barrier);
+
+  // Backward Euler by bisection on g(Δh) = Δh - dt m F(h0 + Δh), increasing in Δh.
+  double lo = 0, hi = dt * m * f0.force;
+  for (int k = 0; k < 200; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (mid - dt * m * exponential_repulsion(h0 + mid, 1, 1, barrier).force > 0 ? hi : lo) = mid;
+  }
+  const double opening_be = 0.5 * (lo + hi);
+  const double opening_linear = dt * m * f0.force / (1 + dt * m * f0.stiffness);
+  INFO("backward Euler opening " << opening_be << ", linearised " << opening_linear);
+
+  auto opening = [&](int newton_iterations) {
+    scene.contact->newton_iterations = newton_iterations;
+    scene.contact->newton_tolerance = 1e-14;
+    const testing::PairRun run = testing::press_pair(scene, Scheme::implicit, dt, 0.0, 1, h0);
+    REQUIRE_FALSE(run.diverged);
+    return run.gap - h0;
+  };
+  CHECK(opening(0) == Approx(opening_linear).epsilon(1e-10));
+  CHECK(opening(0) < 0.5 * opening_be);
+  CHECK(opening(20) == Approx(opening_be).epsilon(1e-10));
 }
 
 TEST_CASE("lubrication dissipates: (V'+V_E)·R(V'+V_E) >= 0 every step of a φ = 0.57 run", "[contact][dissipation]") {
