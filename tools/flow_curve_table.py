@@ -3,9 +3,11 @@
 
     tools/flow_curve_table.py OUT                      # the table of one tools/flow_curve.sh directory
     tools/flow_curve_table.py --csv CSV OUT [OUT ...]  # several, as a scan-style CSV for plot_flow_curve.py
+    tools/flow_curve_table.py --csv CSV LABEL=OUT ...   # the same, one line per LABEL (e.g. per scheme)
 
-The CSV has the layout of `stribeck scan`'s scan.csv (point, the varied keys contact.kn and flow.shear_rate,
-status, <observable>/mean and /error), so that tools/plot_flow_curve.py draws one line per k_n.
+The CSV has the layout of `stribeck scan`'s scan.csv (point, the varied keys, status, <observable>/mean and
+/error), so that tools/plot_flow_curve.py draws one line per value of the varied key other than
+flow.shear_rate: contact.kn, or "setting" when the OUTs are labelled.
 """
 import argparse
 import csv
@@ -44,14 +46,19 @@ def print_table(out):
 
 
 def write_csv(path, outs):
-    fields = ["point", "contact.kn", "flow.shear_rate", "status"]
+    labelled = [out.partition("=") for out in outs]
+    key = "setting" if any(sep for _, sep, _ in labelled) else "contact.kn"
+    fields = ["point", key, "flow.shear_rate", "status"]
     fields += [f"{c}/{what}" for c in COLUMNS for what in ("mean", "error")]
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()
-        for out in outs:
+        for label, sep, out in labelled:
+            if not sep:
+                label, out = "", label
             for d in runs(out):
-                row = {"point": f"{out}:{d['shear_rate']:g}", "contact.kn": d["scene"]["contact"]["kn"],
+                row = {"point": f"{out}:{d['shear_rate']:g}",
+                       key: label if key == "setting" else d["scene"]["contact"]["kn"],
                        "flow.shear_rate": d["shear_rate"], "status": d["status"]}
                 for c in COLUMNS:
                     for what in ("mean", "error"):
