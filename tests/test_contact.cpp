@@ -3,7 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "physics/asperity_contact.hpp"
-#include "physics/exponential_repulsion.hpp"
+#include "physics/contact_laws.hpp"
 #include "test_support.hpp"
 
 using namespace stribeck;
@@ -207,44 +207,40 @@ TEST_CASE("pressed into the non-DLVO barrier or into Hertz contact at 100x the e
   }
 }
 
-// Why one linearised step holds opening pairs together (README, "Newton re-linearisation at the thickening
-// onset"): a pair inside the 10⁻³-thin non-DLVO barrier, pushed apart by it, is resisted by the barrier's own
-// tangent stiffness F/ℓ as if it were a spring, though the force decays e-fold every 10⁻³ of opening. The
-// backward-Euler gap solves Δh = dt m F(h + Δh) (m the pair's normal mobility, resistance at x^n); Newton
-// re-linearisation must converge to it, and the single linearised step stops far short of it.
-TEST_CASE("an opening pair in the non-DLVO barrier: one linearised step falls short, Newton reaches backward Euler",
+// Why one linearised step holds opening contacts together (README, "Newton re-linearisation at 10⁻²"): a
+// Hertz contact pulled apart is linearised about x^n with k'_n = (3/2) F/δ, so a step that opens the pair by
+// more than 2δ/3 ends with an attractive contact force, which holds the pair almost closed. Backward Euler
+// with the resistance at x^n opens it by dt m P (m the pair's normal mobility, P the pull), the contact force
+// being zero at the end; Newton re-linearisation must reach that, and the single step stops far short of it.
+TEST_CASE("an opening Hertz contact: one linearised step turns attractive and holds it, Newton reaches backward Euler",
           "[contact][implicit][newton]") {
-  const double h0 = 0.012, dt = 1.0;
-  Scene scene = contact_scene(FrictionLaw::none);  // Newton lives in the contact section; the pair never touches
-  scene.nondlvo = ExponentialRepulsionSection{10.0, 1e-3, 0.01, 0.02, false};
-  const ExponentialRepulsionParameters barrier{10.0, 1e-3, 0.01, 0.02, false};
+  const double delta0 = 1e-4, h0 = 0.01 - delta0, pull = 200.0, dt = 1e-2;
+  Scene scene = contact_scene(FrictionLaw::none);
+  const NormalContactParameters hertz{NormalLawKind::hertz, scene.contact->kn, scene.contact->delta_c};
   const Vec3 n(1, 0, 0);
   Matrix12 R = resistance_block(n, lubrication_scalars(1.0, 1.0, h0, LubricationParameters{}));
   for (int k = 0; k < 12; ++k) R(k, k) += (k % 6) < 3 ? 1.0 : 4.0 / 3.0;
   const Vector12 b = normal_operator(n);
   const double m = b.dot(R.ldlt().solve(b));
-  const ForceLaw f0 = exponential_repulsion(h0, 1, 1, barrier);
-
-  // Backward Euler by bisection on g(Δh) = Δh - dt m F(h0 + Δh), increasing in Δh.
-  double lo = 0, hi = dt * m * f0.force;
-  for (int k = 0; k < 200; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    (mid - dt * m * exponential_repulsion(h0 + mid, 1, 1, barrier).force > 0 ? hi : lo) = mid;
-  }
-  const double opening_be = 0.5 * (lo + hi);
-  const double opening_linear = dt * m * f0.force / (1 + dt * m * f0.stiffness);
-  INFO("backward Euler opening " << opening_be << ", linearised " << opening_linear);
+  const ForceLaw f0 = normal_contact_force(delta0, hertz);
+  const double opening_be = dt * m * pull;
+  REQUIRE(opening_be > delta0);  // backward Euler ends the step out of contact
+  const double opening_linear = dt * m * (f0.force + pull) / (1 + dt * m * f0.stiffness);
+  const double end_force_linear = f0.force - f0.stiffness * opening_linear;
+  INFO("backward Euler opening " << opening_be << ", linearised " << opening_linear << " with end force "
+                                 << end_force_linear);
 
   auto opening = [&](int newton_iterations) {
     scene.contact->newton_iterations = newton_iterations;
     scene.contact->newton_tolerance = 1e-14;
-    const testing::PairRun run = testing::press_pair(scene, Scheme::implicit, dt, 0.0, 1, h0);
+    const testing::PairRun run = testing::press_pair(scene, Scheme::implicit, dt, -pull, 1, h0);
     REQUIRE_FALSE(run.diverged);
     return run.gap - h0;
   };
   CHECK(opening(0) == Approx(opening_linear).epsilon(1e-10));
-  CHECK(opening(0) < 0.5 * opening_be);
-  CHECK(opening(20) == Approx(opening_be).epsilon(1e-10));
+  CHECK(end_force_linear < -0.5 * pull);  // the linearised contact holds back most of the pull
+  CHECK(opening(0) < 0.01 * opening_be);
+  CHECK(opening(5) == Approx(opening_be).epsilon(1e-10));
 }
 
 TEST_CASE("lubrication dissipates: (V'+V_E)·R(V'+V_E) >= 0 every step of a φ = 0.57 run", "[contact][dissipation]") {
