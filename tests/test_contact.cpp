@@ -217,11 +217,8 @@ TEST_CASE("an opening Hertz contact: one linearised step turns attractive and ho
   const double delta0 = 1e-4, h0 = 0.01 - delta0, pull = 200.0, dt = 1e-2;
   Scene scene = contact_scene(FrictionLaw::none);
   const NormalContactParameters hertz{NormalLawKind::hertz, scene.contact->kn, scene.contact->delta_c};
-  const Vec3 n(1, 0, 0);
-  Matrix12 R = resistance_block(n, lubrication_scalars(1.0, 1.0, h0, LubricationParameters{}));
-  for (int k = 0; k < 12; ++k) R(k, k) += (k % 6) < 3 ? 1.0 : 4.0 / 3.0;
-  const Vector12 b = normal_operator(n);
-  const double m = b.dot(R.ldlt().solve(b));
+  const Vector12 b = normal_operator(Vec3(1, 0, 0));
+  const double m = b.dot(testing::two_sphere_resistance(h0).ldlt().solve(b));
   const ForceLaw f0 = normal_contact_force(delta0, hertz);
   const double opening_be = dt * m * pull;
   REQUIRE(opening_be > delta0);  // backward Euler ends the step out of contact

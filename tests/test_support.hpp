@@ -60,12 +60,17 @@ inline PairRun press_pair(Scene scene, Scheme scheme, double dt, double load, in
   return out;
 }
 
-// Explicit Euler on R V = F(x) is stable while dt < 2 / λ_max(R⁻¹K), K = k b bᵀ, R = drag + lubrication
-// of two unit spheres at gap h.
+// R = Stokes drag + lubrication of two unit spheres on the x axis at gap h.
+inline Matrix12 two_sphere_resistance(double h) {
+  Matrix12 R = resistance_block(Vec3(1, 0, 0), lubrication_scalars(1.0, 1.0, h, LubricationParameters{}));
+  for (int k = 0; k < 12; ++k) R(k, k) += (k % 6) < 3 ? 1.0 : 4.0 / 3.0;
+  return R;
+}
+
+// Explicit Euler on R V = F(x) is stable while dt < 2 / λ_max(R⁻¹K), K = k b bᵀ, R = two_sphere_resistance(h).
 inline double explicit_limit(double h, double stiffness) {
   const Vec3 n(1, 0, 0);
-  Matrix12 R = resistance_block(n, lubrication_scalars(1.0, 1.0, h, LubricationParameters{}));
-  for (int k = 0; k < 12; ++k) R(k, k) += (k % 6) < 3 ? 1.0 : 4.0 / 3.0;
+  const Matrix12 R = two_sphere_resistance(h);
   const Vector12 b = normal_operator(n);
   const Matrix12 K = stiffness * b * b.transpose();
   Eigen::GeneralizedSelfAdjointEigenSolver<Matrix12> eig(K, R);
