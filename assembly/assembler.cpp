@@ -14,8 +14,9 @@ Vector12 sliding_per_normal(const PairGeometry& g, const PairResponse& r) {
   return generalised_force(g, 0.0, r.tangential_per_normal);
 }
 // The coupling's share of the end-of-step force for a pair velocity v (12): -dt k'_n (b·v) T μŝ.
-Vector12 sliding_coupling_force(const PairGeometry& g, const PairResponse& r, double dt, const Vector12& v) {
-  return -dt * r.normal_stiffness * normal_operator(g.n).dot(v) * sliding_per_normal(g, r);
+Vector12 sliding_coupling_force(const PairGeometry& g, const Vec3& law_n, const PairResponse& r, double dt,
+                                const Vector12& v) {
+  return -dt * r.normal_stiffness * normal_operator(law_n).dot(v) * sliding_per_normal(g, r);
 }
 }  // namespace
 
@@ -38,6 +39,7 @@ void Assembler::set_pairs(int n_particles, const std::vector<IndexPair>& pairs, 
   pairs_ = pairs;
   pattern_.build(n_particles, pairs_, pattern_changed);
   geometry_.resize(pairs_.size());
+  law_direction_.resize(pairs_.size());
   for (auto& r : responses_) r.resize(pairs_.size());
   rhs_ = Eigen::VectorXd::Zero(6 * n_particles);
 }
@@ -58,6 +60,10 @@ void Assembler::update_geometry(const LeesEdwardsBox& box, const std::vector<Vec
   }
 }
 
+Vector12 Assembler::law_force(std::size_t p, double normal_force, const Vec3& tangential_force) const {
+  return generalised_force(geometry_[p], 0.0, tangential_force) + normal_force * normal_operator(law_direction_[p]);
+}
+
 Vector12 Assembler::gather(std::size_t p, const Eigen::VectorXd& v) const {
   Vector12 out;
   out.head<6>() = v.segment<6>(6 * pairs_[p].i);
@@ -74,6 +80,7 @@ void Assembler::assemble(const AssemblyParameters& params, const std::vector<dou
     const PairKinematics before = pair_kinematics(g, gather(p, previous) + affine_velocity(g.d, params.shear_rate));
     ContactHistory& hist = any_history_ ? histories_[p] : scratch;
     for (std::size_t c = 0; c < components_.size(); ++c) responses_[c][p] = components_[c]->evaluate(g, before, params.dt, hist);
+    law_direction_[p] = g.n;
   }
   if (any_history_) start_histories_ = histories_;
   build_system(radii, external);
@@ -85,11 +92,17 @@ int Assembler::relinearise(const std::vector<double>& radii, const Eigen::Vector
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
     const PairGeometry& g = geometry_[p];
     const Vector12 v = gather(p, iterate) + affine_velocity(g.d, params_.shear_rate);
-    const double separation_rate = normal_operator(g.n).dot(v);
+    // The pair where the iterate puts it at the end of the step, x^n + dt (U + U_aff). The gap there has a
+    // second-order part dt² |Q Δu|²/(2r) that the straight-line gap h + dt n·Δu misses; at stiff contacts it
+    // is comparable to the deformation, so a step that balanced the linear gap ends with its contacts
+    // unloaded or open. Its gradient in Δu is the end-of-step direction, which therefore carries the law.
     PairGeometry ahead = g;
-    ahead.h = g.h + params_.dt * separation_rate;
-    ahead.r = g.r + params_.dt * separation_rate;
-    ahead.d = ahead.r * g.n;
+    ahead.d = g.d + params_.dt * (v.segment<3>(6) - v.segment<3>(0));
+    ahead.r = ahead.d.norm();
+    ahead.n = ahead.d / ahead.r;
+    ahead.h = ahead.r - g.ai - g.aj;
+    law_direction_[p] = ahead.n;
+    const double separation_rate = normal_operator(ahead.n).dot(v);
     for (std::size_t c = 0; c < components_.size(); ++c) {
       PairResponse& r = responses_[c][p];
       if (r.has_resistance) continue;
@@ -133,7 +146,7 @@ void Assembler::build_system(const std::vector<double>& radii, const Eigen::Vect
       if (r.has_resistance) block += resistance_block(g.n, r.resistance);
       if (!params_.implicit) continue;
       if (r.normal_stiffness > 0) {
-        const Vector12 b = normal_operator(g.n);
+        const Vector12 b = normal_operator(law_direction_[p]);
         block.noalias() += params_.dt * r.normal_stiffness * b * b.transpose();
       }
       if (r.tangential_stiffness > 0) {
@@ -146,7 +159,8 @@ void Assembler::build_system(const std::vector<double>& radii, const Eigen::Vect
         for (int row = 0; row < 12; ++row)
           for (int side = 0; side < 2; ++side)  // b = (-n, 0, n, 0): translations only
             for (int k = 0; k < 3; ++k)
-              coupling.emplace_back(base[row / 6] + row % 6, base[side] + k, t(row) * (side ? g.n(k) : -g.n(k)));
+              coupling.emplace_back(base[row / 6] + row % 6, base[side] + k,
+                                    t(row) * (side ? law_direction_[p](k) : -law_direction_[p](k)));
       }
     }
     if (block_used) pattern_.add_pair(static_cast<int>(p), block);
@@ -174,17 +188,17 @@ Eigen::VectorXd Assembler::rhs_at(double shear_rate, const Eigen::VectorXd* exte
       used = true;
       if (r.has_resistance)
         force -= resistance_block(g.n, r.resistance) * strain_velocity(g.n, g.ai, g.aj, shear_rate);
-      force += generalised_force(g, r.normal_force, r.tangential_force);
+      force += law_force(p, r.normal_force, r.tangential_force);
       if (!params_.implicit) continue;
       if (r.normal_stiffness > 0) {
-        const Vector12 b = normal_operator(g.n);
+        const Vector12 b = normal_operator(law_direction_[p]);
         force -= params_.dt * r.normal_stiffness * b * b.dot(v_aff);
       }
       if (r.tangential_stiffness > 0) {
         const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
         force -= params_.dt * r.tangential_stiffness * S.transpose() * (S * v_aff);
       }
-      if (couples_sliding(params_, r)) force += sliding_coupling_force(g, r, params_.dt, v_aff);
+      if (couples_sliding(params_, r)) force += sliding_coupling_force(g, law_direction_[p], r, params_.dt, v_aff);
     }
     if (!used) continue;
     rhs.segment<6>(6 * g.i) += force.head<6>();
@@ -203,18 +217,18 @@ Vector12 Assembler::end_of_step_force(std::size_t c, std::size_t p, const Eigen:
   const Vector12 v = gather(p, velocity);
   if (r.has_resistance && part == ForcePart::all)
     f -= resistance_block(g.n, r.resistance) * (v + strain_velocity(g.n, g.ai, g.aj, params_.shear_rate));
-  f += generalised_force(g, normal ? r.normal_force : 0.0, tangential ? r.tangential_force : Vec3::Zero());
+  f += law_force(p, normal ? r.normal_force : 0.0, tangential ? r.tangential_force : Vec3::Zero());
   if (!params_.implicit) return f;
   const Vector12 vt = v + affine_velocity(g.d, params_.shear_rate);
   if (normal && r.normal_stiffness > 0) {
-    const Vector12 b = normal_operator(g.n);
+    const Vector12 b = normal_operator(law_direction_[p]);
     f -= params_.dt * r.normal_stiffness * b * b.dot(vt);
   }
   if (tangential && r.tangential_stiffness > 0) {
     const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
     f -= params_.dt * r.tangential_stiffness * S.transpose() * (S * vt);
   }
-  if (tangential && couples_sliding(params_, r)) f += sliding_coupling_force(g, r, params_.dt, vt);
+  if (tangential && couples_sliding(params_, r)) f += sliding_coupling_force(g, law_direction_[p], r, params_.dt, vt);
   return f;
 }
 
@@ -223,7 +237,9 @@ int Assembler::advance_histories(const Eigen::VectorXd& velocity) {
   int changed = 0;
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
     const PairGeometry& g = geometry_[p];
-    const PairKinematics solved = pair_kinematics(g, gather(p, velocity) + affine_velocity(g.d, params_.shear_rate));
+    const Vector12 v = gather(p, velocity) + affine_velocity(g.d, params_.shear_rate);
+    PairKinematics solved = pair_kinematics(g, v);
+    solved.normal = normal_operator(law_direction_[p]).dot(v);  // the normal law's own linearisation
     for (std::size_t c = 0; c < components_.size(); ++c)
       if (components_[c]->has_history() &&
           components_[c]->advance(g, solved, params_.dt, responses_[c][p], histories_[p]))

@@ -29,9 +29,9 @@ class Assembler {
   void assemble(const AssemblyParameters& p, const std::vector<double>& radii, const Eigen::VectorXd& previous,
                 const Eigen::VectorXd* external);
 
-  // Newton re-linearisation (DESIGN §5): re-evaluates every non-hydrodynamic normal law at the gap the
-  // iterate predicts for the end of the step and rebuilds the system about it; lubrication, directions and
-  // tangential springs stay at x^n. Returns how many pair laws changed.
+  // Newton re-linearisation (DESIGN §5): re-evaluates every non-hydrodynamic normal law at the end-of-step
+  // separation the iterate predicts, along its direction there, and rebuilds the system about it;
+  // lubrication and tangential springs stay at x^n. Returns how many pair laws changed.
   int relinearise(const std::vector<double>& radii, const Eigen::VectorXd& iterate, const Eigen::VectorXd* external);
 
   // The right-hand side of the assembled system at another shear rate (it is affine in γ̇; the matrix is
@@ -73,12 +73,18 @@ class Assembler {
 
  private:
   void build_system(const std::vector<double>& radii, const Eigen::VectorXd* external);
+  // A pair's generalised force: its normal laws' force along law_direction_, the tangential force on the
+  // contact point at x^n.
+  Vector12 law_force(std::size_t p, double normal_force, const Vec3& tangential_force) const;
 
   std::vector<const PairInteraction*> components_;
   bool any_history_ = false;
   BlockPattern pattern_;
   std::vector<IndexPair> pairs_;
   std::vector<PairGeometry> geometry_;
+  // The direction the pair's non-hydrodynamic normal laws act along: n at x^n, or after a Newton
+  // re-linearisation the end-of-step direction the iterate predicts.
+  std::vector<Vec3> law_direction_;
   std::vector<std::vector<PairResponse>> responses_;  // [component][pair]
   std::vector<ContactHistory> histories_, start_histories_;
   Eigen::VectorXd rhs_;

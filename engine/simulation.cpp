@@ -152,7 +152,9 @@ bool Simulation::newton(StepReport& report, const Eigen::VectorXd* external) {
     ++report.newton_iterations;
     if (shorten_step(report)) return true;
     const double change = (velocity_ - iterate).cwiseAbs().maxCoeff();
-    if (change <= scene_.contact->newton_tolerance * std::max(velocity_.cwiseAbs().maxCoeff(), shear_rate_)) break;
+    report.newton_unconverged =
+        change > scene_.contact->newton_tolerance * std::max(velocity_.cwiseAbs().maxCoeff(), shear_rate_);
+    if (!report.newton_unconverged) break;
   }
   return false;
 }

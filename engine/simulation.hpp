@@ -33,6 +33,7 @@ struct StepReport {
   int fixed_point_passes = 0;
   int retries = 0;  // adaptive step redone at a smaller dt
   int newton_iterations = 0;
+  bool newton_unconverged = false;  // the iterations ran out before contact.newton_tolerance was met
   int factorizations = 0;  // over every solve of the step (passes, Newton, retries)
   SolveStats solve;
   double max_overlap = 0;  // largest base-sphere overlap -h over listed pairs at the start of the step

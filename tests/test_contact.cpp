@@ -240,6 +240,52 @@ TEST_CASE("an opening Hertz contact: one linearised step turns attractive and ho
   CHECK(opening(5) == Approx(opening_be).epsilon(1e-10));
 }
 
+// Why Newton evaluates the normal laws at the end-of-step separation (README, "Newton at the end-of-step
+// separation"): a pair that slides across by s in one step opens by about s²/(2r) beyond the straight-line gap
+// h + dt n·Δu. At stiff asperities that is more than the contact's deformation, so a step balanced on the
+// straight-line gap ends with its contact unloaded. Converged Newton must end the step with the force it
+// balanced equal to the law at the positions the step produced, along the pair's end-of-step direction.
+TEST_CASE("a contact slid across in one step: Newton balances the force of the end-of-step positions",
+          "[contact][implicit][newton]") {
+  Scene scene = contact_scene(FrictionLaw::none);
+  scene.contact->kn = 1e5;
+  scene.contact->newton_tolerance = 1e-12;
+  scene.time.dt = 1e-3;
+  const double load = 10.0, shear = 5.0;
+  const NormalContactParameters hertz{NormalLawKind::hertz, scene.contact->kn, scene.contact->delta_c};
+  const double delta_eq = scene.contact->delta_c * std::pow(load / scene.contact->kn, 2.0 / 3.0);
+  struct Outcome {
+    double balanced = 0, at_positions = 0, slid = 0, misalignment = 0;
+  };
+  auto one_step = [&](int newton_iterations) {
+    scene.contact->newton_iterations = newton_iterations;
+    Simulation sim(scene, two_spheres(0.01 - delta_eq));
+    sim.set_shear_rate(0.0);
+    Eigen::VectorXd push = Eigen::VectorXd::Zero(12);
+    push.segment<3>(0) = Vec3(load, -shear, 0);
+    push.segment<3>(6) = Vec3(-load, shear, 0);
+    sim.set_external_load(push);
+    sim.step();
+    const Vector12 f =
+        sim.assembler().end_of_step_force(contact_index(sim), 0, sim.velocity(), Assembler::ForcePart::normal);
+    const Vec3 d = sim.box().separation(sim.positions()[0], sim.positions()[1]).d;
+    Outcome out;
+    out.balanced = f.segment<3>(6).dot(d.normalized());
+    out.at_positions = normal_contact_force(0.01 - (d.norm() - 2.0), hertz).force;
+    out.slid = std::abs(d.y());
+    out.misalignment = f.segment<3>(6).normalized().cross(d.normalized()).norm();
+    return out;
+  };
+  const Outcome straight = one_step(0), newton = one_step(20);
+  INFO("slid " << newton.slid << ", deformation " << delta_eq << "; straight-line step: balanced "
+               << straight.balanced << ", at its positions " << straight.at_positions << "; Newton: balanced "
+               << newton.balanced << ", at its positions " << newton.at_positions);
+  REQUIRE(newton.slid * newton.slid / 4.0 > 2 * delta_eq);  // the opening s²/(2r) exceeds the deformation
+  CHECK(straight.at_positions < 0.5 * straight.balanced);
+  CHECK(newton.at_positions == Approx(newton.balanced).epsilon(1e-6));
+  CHECK(newton.misalignment < 1e-9);
+}
+
 TEST_CASE("lubrication dissipates: (V'+V_E)·R(V'+V_E) >= 0 every step of a φ = 0.57 run", "[contact][dissipation]") {
   Scene scene = contact_scene(FrictionLaw::log_decay);
   scene.repulsion = ExponentialRepulsionSection{};

@@ -100,8 +100,8 @@ TEST_CASE("a coupled sliding step balances forces with |F_t| = μ F_n at the end
       // the last step and closes again within this one has no spring and no friction in it).
       if (!sliding_at_start || !a.history(0)->in_contact) continue;
       ++sliding_steps;
-      const Vec3 n = a.geometry(0).n;
-      const double fn = a.end_of_step_force(c, 0, v, Assembler::ForcePart::normal).segment<3>(6).dot(n);
+      // F_n is the normal law's force, which Newton puts along the end-of-step direction, not n at x^n.
+      const double fn = a.end_of_step_force(c, 0, v, Assembler::ForcePart::normal).segment<3>(6).norm();
       const double ft = a.end_of_step_force(c, 0, v, Assembler::ForcePart::tangential).segment<3>(6).norm();
       worst_coulomb = std::max(worst_coulomb, std::abs(ft / (mu * fn) - 1.0));
     }
