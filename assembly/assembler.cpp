@@ -87,20 +87,26 @@ void Assembler::assemble(const AssemblyParameters& params, const std::vector<dou
 }
 
 int Assembler::relinearise(const std::vector<double>& radii, const Eigen::VectorXd& iterate,
-                           const Eigen::VectorXd* external) {
+                           const Eigen::VectorXd* external, bool exact_geometry) {
   int moved = 0;
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
     const PairGeometry& g = geometry_[p];
     const Vector12 v = gather(p, iterate) + affine_velocity(g.d, params_.shear_rate);
-    // The pair where the iterate puts it at the end of the step, x^n + dt (U + U_aff). The gap there has a
-    // second-order part dt² |Q Δu|²/(2r) that the straight-line gap h + dt n·Δu misses; at stiff contacts it
-    // is comparable to the deformation, so a step that balanced the linear gap ends with its contacts
-    // unloaded or open. Its gradient in Δu is the end-of-step direction, which therefore carries the law.
+    // The pair where the iterate puts it at the end of the step, x^n + dt (U + U_aff). The exact gap there has
+    // a second-order part dt² |Q Δu|²/(2r) that the straight-line gap h + dt n·Δu misses; at stiff contacts it
+    // is comparable to the deformation, so a step balanced on the straight-line gap ends with its contacts
+    // unloaded or open. The exact gap's gradient in Δu is the end-of-step direction, which then carries the law.
     PairGeometry ahead = g;
-    ahead.d = g.d + params_.dt * (v.segment<3>(6) - v.segment<3>(0));
-    ahead.r = ahead.d.norm();
-    ahead.n = ahead.d / ahead.r;
-    ahead.h = ahead.r - g.ai - g.aj;
+    if (exact_geometry) {
+      ahead.d = g.d + params_.dt * (v.segment<3>(6) - v.segment<3>(0));
+      ahead.r = ahead.d.norm();
+      ahead.n = ahead.d / ahead.r;
+      ahead.h = ahead.r - g.ai - g.aj;
+    } else {
+      ahead.h = g.h + params_.dt * normal_operator(g.n).dot(v);
+      ahead.r = g.r + (ahead.h - g.h);
+      ahead.d = ahead.r * g.n;
+    }
     law_direction_[p] = ahead.n;
     const double separation_rate = normal_operator(ahead.n).dot(v);
     for (std::size_t c = 0; c < components_.size(); ++c) {

@@ -146,7 +146,7 @@ bool Simulation::newton(StepReport& report, const Eigen::VectorXd* external) {
   for (int k = 0; k < scene_.contact->newton_iterations; ++k) {
     const Eigen::VectorXd iterate = velocity_;
     auto t0 = Clock::now();
-    assembler_->relinearise(a_, iterate, external);
+    assembler_->relinearise(a_, iterate, external, scene_.contact->newton_geometry == NewtonGeometry::exact);
     seconds_.assembly += seconds_since(t0);
     solve_into(report);
     ++report.newton_iterations;

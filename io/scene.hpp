@@ -68,6 +68,10 @@ enum class NormalLaw { hertz, linear };
 enum class FrictionLaw { none, constant, log_decay, brizmer, exponential };
 
 enum class SlidingScheme { explicit_normal_force, implicit_normal_force };
+// Where a Newton re-linearisation evaluates the normal laws. "linear": the gap h + dt n·Δu along n at x^n
+// (DESIGN §5's linearisation about x^n, iterated). "exact": the separation |d + dt Δu| the iterate gives at the
+// end of the step, along its direction there (backward Euler in the separations; README "Newton geometry").
+enum class NewtonGeometry { linear, exact };
 
 struct ContactSection {
   NormalLaw normal = NormalLaw::hertz;
@@ -87,6 +91,7 @@ struct ContactSection {
   int fixed_point_passes = 0;     // extra re-assemblies while contacts change stick/slip state
   int newton_iterations = 0;      // extra re-linearisations about the end-of-step state
   double newton_tolerance = 1e-6;
+  NewtonGeometry newton_geometry = NewtonGeometry::linear;
 };
 
 enum class SolverBackend { cholmod, petsc };

@@ -557,6 +557,8 @@ Schema<ContactSection> contact_schema() {
       integer("fixed_point_passes", &K::fixed_point_passes, 0),
       integer("newton_iterations", &K::newton_iterations, 0),
       real("newton_tolerance", &K::newton_tolerance, above(0)),
+      choice("newton_geometry", &K::newton_geometry,
+             {{"linear", NewtonGeometry::linear}, {"exact", NewtonGeometry::exact}}),
   };
   s.finish = [](K& k, const Context& c) {
     if (!c.has("delta_c")) {

@@ -240,12 +240,12 @@ TEST_CASE("an opening Hertz contact: one linearised step turns attractive and ho
   CHECK(opening(5) == Approx(opening_be).epsilon(1e-10));
 }
 
-// Why Newton evaluates the normal laws at the end-of-step separation (README, "Newton at the end-of-step
-// separation"): a pair that slides across by s in one step opens by about s²/(2r) beyond the straight-line gap
-// h + dt n·Δu. At stiff asperities that is more than the contact's deformation, so a step balanced on the
-// straight-line gap ends with its contact unloaded. Converged Newton must end the step with the force it
-// balanced equal to the law at the positions the step produced, along the pair's end-of-step direction.
-TEST_CASE("a contact slid across in one step: Newton balances the force of the end-of-step positions",
+// Why contact.newton_geometry = "exact" exists (README, "Newton geometry"): a pair that slides across by s in
+// one step opens by about s²/(2r) beyond the straight-line gap h + dt n·Δu. At stiff asperities that is more
+// than the contact's deformation, so a step balanced on the straight-line gap, Newton-converged or not, ends
+// with its contact unloaded. Exact Newton must end the step with the force it balanced equal to the law at
+// the positions the step produced, along the pair's end-of-step direction.
+TEST_CASE("a contact slid across in one step: exact Newton balances the force of the end-of-step positions",
           "[contact][implicit][newton]") {
   Scene scene = contact_scene(FrictionLaw::none);
   scene.contact->kn = 1e5;
@@ -257,8 +257,9 @@ TEST_CASE("a contact slid across in one step: Newton balances the force of the e
   struct Outcome {
     double balanced = 0, at_positions = 0, slid = 0, misalignment = 0;
   };
-  auto one_step = [&](int newton_iterations) {
+  auto one_step = [&](int newton_iterations, NewtonGeometry geometry) {
     scene.contact->newton_iterations = newton_iterations;
+    scene.contact->newton_geometry = geometry;
     Simulation sim(scene, two_spheres(0.01 - delta_eq));
     sim.set_shear_rate(0.0);
     Eigen::VectorXd push = Eigen::VectorXd::Zero(12);
@@ -276,14 +277,16 @@ TEST_CASE("a contact slid across in one step: Newton balances the force of the e
     out.misalignment = f.segment<3>(6).normalized().cross(d.normalized()).norm();
     return out;
   };
-  const Outcome straight = one_step(0), newton = one_step(20);
-  INFO("slid " << newton.slid << ", deformation " << delta_eq << "; straight-line step: balanced "
-               << straight.balanced << ", at its positions " << straight.at_positions << "; Newton: balanced "
-               << newton.balanced << ", at its positions " << newton.at_positions);
-  REQUIRE(newton.slid * newton.slid / 4.0 > 2 * delta_eq);  // the opening s²/(2r) exceeds the deformation
-  CHECK(straight.at_positions < 0.5 * straight.balanced);
-  CHECK(newton.at_positions == Approx(newton.balanced).epsilon(1e-6));
-  CHECK(newton.misalignment < 1e-9);
+  const Outcome single = one_step(0, NewtonGeometry::linear), linear = one_step(20, NewtonGeometry::linear),
+                exact = one_step(20, NewtonGeometry::exact);
+  INFO("slid " << exact.slid << ", deformation " << delta_eq << "; balanced / at the end positions: one step "
+               << single.balanced << " / " << single.at_positions << ", linear Newton " << linear.balanced << " / "
+               << linear.at_positions << ", exact Newton " << exact.balanced << " / " << exact.at_positions);
+  REQUIRE(exact.slid * exact.slid / 4.0 > 2 * delta_eq);  // the opening s²/(2r) exceeds the deformation
+  CHECK(single.at_positions < 0.5 * single.balanced);
+  CHECK(linear.at_positions < 0.5 * linear.balanced);
+  CHECK(exact.at_positions == Approx(exact.balanced).epsilon(1e-6));
+  CHECK(exact.misalignment < 1e-9);
 }
 
 TEST_CASE("lubrication dissipates: (V'+V_E)·R(V'+V_E) >= 0 every step of a φ = 0.57 run", "[contact][dissipation]") {

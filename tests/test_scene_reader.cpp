@@ -37,7 +37,8 @@ auto tie(const ExponentialRepulsionSection& s) {
 auto tie(const VanDerWaalsSection& s) { return std::tie(s.strength, s.epsilon, s.offset, s.range); }
 auto tie(const ContactSection& s) {
   return std::tie(s.normal, s.kn, s.asperity_height, s.delta_c, s.kt, s.friction, s.mu, s.mu_min, s.mu_max,
-                  s.log_a, s.log_b, s.sliding, s.fixed_point_passes, s.newton_iterations, s.newton_tolerance);
+                  s.log_a, s.log_b, s.sliding, s.fixed_point_passes, s.newton_iterations, s.newton_tolerance,
+                  s.newton_geometry);
 }
 auto tie(const SolverSection& s) {
   return std::tie(s.backend, s.ordering, s.supernodal, s.threads, s.residual_limit);
@@ -272,6 +273,8 @@ TEST_CASE("overrides change values and enable sections", "[scene]") {
                         Contains("override 'flow.shear_rate=-1'") && Contains("must be > 0"));
     const std::string bad_choice = message_of([] { read_scene(kGood, {"solver.ordering=colamd"}); });
     CHECK_THAT(bad_choice, Contains("solver.ordering = \"colamd\"") && Contains("\"amd\", \"metis\""));
+    const std::string bad_geometry = message_of([] { read_scene(kGood, {"contact.newton_geometry=curved"}); });
+    CHECK_THAT(bad_geometry, Contains("contact.newton_geometry = \"curved\"") && Contains("\"linear\", \"exact\""));
   }
 }
 
