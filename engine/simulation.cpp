@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "engine/interactions.hpp"
@@ -141,12 +142,20 @@ void Simulation::solve_stress_controlled(StepReport& report) {
   report.solve.relative_residual = system_residual(b, velocity_);
 }
 
+// The exact geometry is damped: when an iteration changed the velocity more than the one before, the next
+// linearisation point goes only half way to its solution. Contacts that open and close between iterates
+// (their law has no tangent when open) otherwise cycle; measured at k_n = 10⁵ and 425 steps per strain, 10 %
+// of the steps then ran out of 40 iterations, and none with the damping (README "Newton geometry"). The
+// solution kept is always a solve about the last linearisation point, so forces and velocities stay
+// consistent. The linear geometry is left undamped, as every earlier result was computed.
 bool Simulation::newton(StepReport& report, const Eigen::VectorXd* external) {
   if (!scene_.contact || scene_.time.scheme != Scheme::implicit) return false;
+  const bool exact = scene_.contact->newton_geometry == NewtonGeometry::exact;
+  Eigen::VectorXd iterate = velocity_;
+  double last_change = std::numeric_limits<double>::infinity();
   for (int k = 0; k < scene_.contact->newton_iterations; ++k) {
-    const Eigen::VectorXd iterate = velocity_;
     auto t0 = Clock::now();
-    assembler_->relinearise(a_, iterate, external, scene_.contact->newton_geometry == NewtonGeometry::exact);
+    assembler_->relinearise(a_, iterate, external, exact);
     seconds_.assembly += seconds_since(t0);
     solve_into(report);
     ++report.newton_iterations;
@@ -155,6 +164,11 @@ bool Simulation::newton(StepReport& report, const Eigen::VectorXd* external) {
     report.newton_unconverged =
         change > scene_.contact->newton_tolerance * std::max(velocity_.cwiseAbs().maxCoeff(), shear_rate_);
     if (!report.newton_unconverged) break;
+    if (exact && change > last_change)
+      iterate += 0.5 * (velocity_ - iterate);
+    else
+      iterate = velocity_;
+    last_change = change;
   }
   return false;
 }
