@@ -18,19 +18,29 @@ nlohmann::json mean_error_json(const std::vector<double>& strains, const std::ve
   return {{"mean", m.mean}, {"error", m.error}, {"samples", m.samples}, {"error_converged", m.converged}};
 }
 
+double steady_mean(const nlohmann::json& averages, const char* name) {
+  const auto it = averages.find(name);
+  return it != averages.end() ? (*it)["mean"].get<double>() : 0.0;
+}
+
 }  // namespace
 
 nlohmann::json run_warnings(const nlohmann::json& averages) {
   nlohmann::json warnings = nlohmann::json::array();
-  const auto reversals = averages.find("velocity/reversal_fraction");
-  const double fraction = reversals != averages.end() ? (*reversals)["mean"].get<double>() : 0.0;
+  const double fraction = steady_mean(averages, "velocity/reversal_fraction");
   if (fraction > kReversalWarning) {
-    char text[400];
+    // A truncated Newton (the scans' 2 iterations) is fine with the linear geometry but chatters with the
+    // exact one at stiff contacts (README "Newton geometry"): then converging it is the cure to name.
+    const double unconverged = steady_mean(averages, "newton/unconverged_fraction");
+    char text[600];
     std::snprintf(text, sizeof text,
                   "the velocity reversed between successive steps in %.0f %% of the steady-state steps: the step "
                   "is too long for the contacts it resolves and the averages are biased. Use "
-                  "contact.fixed_point_passes = 1 or a smaller time.max_displacement",
-                  100 * fraction);
+                  "contact.fixed_point_passes = 1 or a smaller time.max_displacement%s",
+                  100 * fraction,
+                  unconverged > 0.5 ? "; Newton stopped before contact.newton_tolerance in most steps, so with "
+                                      "contact.newton_geometry = \"exact\" raise contact.newton_iterations (40)"
+                                    : "");
     warnings.push_back(text);
   }
   return warnings;

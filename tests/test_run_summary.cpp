@@ -23,6 +23,13 @@ TEST_CASE("a steady state whose velocity reverses in more than 20 % of its steps
   const std::string text = w[0].get<std::string>();
   CHECK(text.find("73 %") != std::string::npos);
   CHECK(text.find("contact.fixed_point_passes") != std::string::npos);
+  CHECK(text.find("newton_iterations") == std::string::npos);
+  // With Newton truncated in most steps the warning names the iteration cap as well.
+  nlohmann::json truncated = averages_with_reversals(0.73);
+  truncated["newton/unconverged_fraction"] = {{"mean", 1.0}, {"error", 0.0}};
+  const nlohmann::json wt = run_warnings(truncated);
+  REQUIRE(wt.size() == 1);
+  CHECK(wt[0].get<std::string>().find("contact.newton_iterations") != std::string::npos);
   // No steady-state sample (a run stopped before steady_from) and older summaries without the series.
   CHECK(run_warnings(averages_with_reversals(std::nan(""))).empty());
   CHECK(run_warnings(nlohmann::json::object()).empty());
