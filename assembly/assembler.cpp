@@ -86,9 +86,8 @@ void Assembler::assemble(const AssemblyParameters& params, const std::vector<dou
   build_system(radii, external);
 }
 
-int Assembler::relinearise(const std::vector<double>& radii, const Eigen::VectorXd& iterate,
-                           const Eigen::VectorXd* external, bool exact_geometry) {
-  int moved = 0;
+void Assembler::relinearise(const std::vector<double>& radii, const Eigen::VectorXd& iterate,
+                            const Eigen::VectorXd* external, bool exact_geometry) {
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
     const PairGeometry& g = geometry_[p];
     const Vector12 v = gather(p, iterate) + affine_velocity(g.d, params_.shear_rate);
@@ -117,7 +116,6 @@ int Assembler::relinearise(const std::vector<double>& radii, const Eigen::Vector
       ContactHistory copy = any_history_ ? histories_[p] : ContactHistory{};
       const PairResponse at = components_[c]->evaluate(ahead, PairKinematics{}, params_.dt, copy);
       const double force = at.normal_force + params_.dt * at.normal_stiffness * separation_rate;
-      if (force != r.normal_force || at.normal_stiffness != r.normal_stiffness) ++moved;
       r.normal_force = force;
       r.normal_stiffness = at.normal_stiffness;
       // An implicit-sliding Coulomb force is μŝ times the linearised normal force; keep its constant part
@@ -126,7 +124,6 @@ int Assembler::relinearise(const std::vector<double>& radii, const Eigen::Vector
     }
   }
   build_system(radii, external);
-  return moved;
 }
 
 void Assembler::build_system(const std::vector<double>& radii, const Eigen::VectorXd* external) {
@@ -162,11 +159,11 @@ void Assembler::build_system(const std::vector<double>& radii, const Eigen::Vect
       if (couples_sliding(params_, r)) {
         const Vector12 t = params_.dt * r.normal_stiffness * sliding_per_normal(g, r);
         const int base[2] = {6 * g.i, 6 * g.j};
+        const Vec3& law_n = law_direction_[p];
         for (int row = 0; row < 12; ++row)
           for (int side = 0; side < 2; ++side)  // b = (-n, 0, n, 0): translations only
             for (int k = 0; k < 3; ++k)
-              coupling.emplace_back(base[row / 6] + row % 6, base[side] + k,
-                                    t(row) * (side ? law_direction_[p](k) : -law_direction_[p](k)));
+              coupling.emplace_back(base[row / 6] + row % 6, base[side] + k, t(row) * (side ? law_n(k) : -law_n(k)));
       }
     }
     if (block_used) pattern_.add_pair(static_cast<int>(p), block);

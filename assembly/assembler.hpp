@@ -32,9 +32,9 @@ class Assembler {
   // Newton re-linearisation (DESIGN §5): re-evaluates every non-hydrodynamic normal law where the iterate
   // puts the pair at the end of the step and rebuilds the system about it; lubrication and tangential springs
   // stay at x^n. `exact_geometry`: at the separation |d + dt Δu| along its own direction; otherwise at the
-  // straight-line gap h + dt n·Δu along n at x^n. Returns how many pair laws changed.
-  int relinearise(const std::vector<double>& radii, const Eigen::VectorXd& iterate, const Eigen::VectorXd* external,
-                  bool exact_geometry);
+  // straight-line gap h + dt n·Δu along n at x^n.
+  void relinearise(const std::vector<double>& radii, const Eigen::VectorXd& iterate, const Eigen::VectorXd* external,
+                   bool exact_geometry);
 
   // The right-hand side of the assembled system at another shear rate (it is affine in γ̇; the matrix is
   // not affected): stress control solves for the rate that gives the target stress.
