@@ -39,10 +39,20 @@ Simulation::~Simulation() = default;
 
 // Largest non-affine translation speed; the shear rate is a floor so that the affine motion of neighbours
 // one radius apart also moves at most max_displacement per step.
-double Simulation::fastest_velocity() const {
-  double vmax = std::abs(shear_rate_);
-  for (std::size_t i = 0; i < x_.size(); ++i) vmax = std::max(vmax, velocity_.segment<3>(6 * i).norm());
-  return vmax;
+double Simulation::fastest_velocity() const { return std::max(std::abs(shear_rate_), fastest_particle().second); }
+
+// Index and speed of the fastest non-affine translation; a NaN speed wins, so that it is never missed.
+std::pair<std::size_t, double> Simulation::fastest_particle() const {
+  std::pair<std::size_t, double> fastest{0, 0.0};
+  for (std::size_t i = 0; i < x_.size(); ++i) {
+    const double speed = velocity_.segment<3>(6 * i).norm();
+    if (!(speed <= fastest.second)) fastest = {i, speed};
+  }
+  return fastest;
+}
+
+double Simulation::divergent_displacement() const {
+  return kDivergentDisplacement * (a_.empty() ? 1.0 : *std::min_element(a_.begin(), a_.end()));
 }
 
 double Simulation::choose_dt() const {
@@ -151,6 +161,7 @@ void Simulation::solve_stress_controlled(StepReport& report) {
 bool Simulation::newton(StepReport& report, const Eigen::VectorXd* external) {
   if (!scene_.contact || scene_.time.scheme != Scheme::implicit) return false;
   const bool exact = scene_.contact->newton_geometry == NewtonGeometry::exact;
+  report.newton_unconverged = false;
   Eigen::VectorXd iterate = velocity_;
   double last_change = std::numeric_limits<double>::infinity();
   for (int k = 0; k < scene_.contact->newton_iterations; ++k) {
@@ -191,6 +202,24 @@ bool Simulation::shorten_step(StepReport& report) {
   return true;
 }
 
+// time.retry_failed_steps. A long fixed step (or a generous displacement bound) holds in sheared flow but not
+// through every transient: from a fresh configuration at k_n = 10⁵, 425 steps per strain and converged exact
+// Newton, a step at strain 0.55 ran Newton out and carried a particle 0.67 a (README "Retried steps"). Such
+// a step is redone from its start, the velocity of the last step included, at half the step. Nothing is
+// remembered: the next step starts at the nominal size again, so a checkpoint holds everything a resumed
+// run needs.
+bool Simulation::halve_failed_step(StepReport& report) {
+  if (!scene_.time.retry_failed_steps || report.retries >= kMaxRetries) return false;
+  const bool failed = report.newton_unconverged || !report.solve.converged ||
+                      !(report.dt * fastest_particle().second <= divergent_displacement());
+  if (!failed) return false;
+  report.dt *= 0.5;
+  ++report.retries;
+  velocity_ = previous_velocity_;
+  assembler_->restore_start_histories();
+  return true;
+}
+
 void Simulation::check_step(const StepReport& report) const {
   auto fail = [&](const std::string& what) {
     std::ostringstream os;
@@ -200,15 +229,12 @@ void Simulation::check_step(const StepReport& report) const {
   if (!velocity_.allFinite()) fail("non-finite velocity from the solve");
   // A step that carries a particle further than half the smallest radius has no resolved dynamics left:
   // this is how an explicit step far beyond its stability limit shows itself before anything overflows.
-  double amin = a_.empty() ? 1.0 : *std::min_element(a_.begin(), a_.end());
-  for (std::size_t i = 0; i < x_.size(); ++i) {
-    const double moved = report.dt * velocity_.segment<3>(6 * i).norm();
-    if (moved > kDivergentDisplacement * amin) {
-      std::ostringstream os;
-      os << "particle " << i << " moved " << moved << " in one step (limit " << kDivergentDisplacement * amin
-         << "): the step is beyond the stability limit of the scheme";
-      fail(os.str());
-    }
+  const auto [fastest, speed] = fastest_particle();
+  if (report.dt * speed > divergent_displacement()) {
+    std::ostringstream os;
+    os << "particle " << fastest << " moved " << report.dt * speed << " in one step (limit "
+       << divergent_displacement() << "): the step is beyond the stability limit of the scheme";
+    fail(os.str());
   }
   if (!(report.solve.relative_residual <= scene_.solver.residual_limit)) {
     std::ostringstream os;
@@ -254,7 +280,7 @@ StepReport Simulation::step() {
   int changed = 0;
   auto solve_checked = [&]() {
     solve_into(report);
-    if (shorten_step(report) || newton(report, external)) return false;
+    if (shorten_step(report) || newton(report, external) || halve_failed_step(report)) return false;
     check_step(report);
     changed = assembler_->advance_histories(velocity_);
     return true;

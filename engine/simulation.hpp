@@ -5,6 +5,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "assembly/assembler.hpp"
@@ -31,7 +32,7 @@ struct StepReport {
   bool rebuilt = false;
   bool analyzed = false;
   int fixed_point_passes = 0;
-  int retries = 0;  // adaptive step redone at a smaller dt
+  int retries = 0;  // step redone at a smaller dt (adaptive step control, time.retry_failed_steps)
   int newton_iterations = 0;
   bool newton_unconverged = false;  // the iterations ran out before contact.newton_tolerance was met
   int factorizations = 0;  // over every solve of the step (passes, Newton, retries)
@@ -98,6 +99,11 @@ class Simulation {
  private:
   double choose_dt() const;
   double fastest_velocity() const;
+  std::pair<std::size_t, double> fastest_particle() const;
+  double divergent_displacement() const;  // kDivergentDisplacement in units of the smallest radius
+  // time.retry_failed_steps after a step's solves: true (report.dt halved, the step's start state back)
+  // when the step failed and may be retried.
+  bool halve_failed_step(StepReport& report);
   void rebuild_if_needed(StepReport& report);
   void solve_into(StepReport& report);
   SolveStats solve_system(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool same_matrix);

@@ -40,6 +40,9 @@ struct TimeSection {
   Scheme scheme = Scheme::implicit;
   double max_displacement = 1e-3;  // largest |V'| dt per step, in a (DESIGN §5)
   double dt = 0.0;                 // fixed step; 0 = adaptive from max_displacement
+  // Redo a failed step (Newton out of iterations, linear solve failed, a particle past the divergence limit)
+  // from its start at half the step, at most Simulation::kMaxRetries times.
+  bool retry_failed_steps = false;
   long max_steps = 100000000;      // safety net against a run that never reaches its strain
 };
 

@@ -29,7 +29,7 @@ auto tie(const ParticlesSection& s) {
                   s.checkpoint);
 }
 auto tie(const FlowSection& s) { return std::tie(s.shear_rate, s.strain, s.steady_from); }
-auto tie(const TimeSection& s) { return std::tie(s.scheme, s.max_displacement, s.dt, s.max_steps); }
+auto tie(const TimeSection& s) { return std::tie(s.scheme, s.max_displacement, s.dt, s.retry_failed_steps, s.max_steps); }
 auto tie(const LubricationSection& s) { return std::tie(s.regularization, s.cutoff); }
 auto tie(const ExponentialRepulsionSection& s) {
   return std::tie(s.force, s.length, s.onset, s.range, s.derjaguin);
