@@ -25,7 +25,7 @@ double steady_mean(const nlohmann::json& averages, const char* name) {
 
 }  // namespace
 
-nlohmann::json run_warnings(const nlohmann::json& averages) {
+nlohmann::json run_warnings(const nlohmann::json& averages, double retries_per_step) {
   nlohmann::json warnings = nlohmann::json::array();
   const double fraction = steady_mean(averages, "velocity/reversal_fraction");
   if (fraction > kReversalWarning) {
@@ -41,6 +41,16 @@ nlohmann::json run_warnings(const nlohmann::json& averages) {
                   unconverged > 0.5 ? "; Newton stopped before contact.newton_tolerance in most steps, so with "
                                       "contact.newton_geometry = \"exact\" raise contact.newton_iterations (40)"
                                     : "");
+    warnings.push_back(text);
+  }
+  if (retries_per_step > kRetryWarning) {
+    char text[600];
+    std::snprintf(text, sizeof text,
+                  "each step was redone at a shorter step %.1f times on average: the nominal step (time.dt or "
+                  "time.max_displacement) almost always fails, and a shorter one would cost less. With "
+                  "time.retry_failed_steps a Newton that stops before contact.newton_tolerance counts as "
+                  "failed: converge it (contact.newton_iterations = 40) or leave the retry off",
+                  retries_per_step);
     warnings.push_back(text);
   }
   return warnings;
@@ -67,7 +77,7 @@ nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const Obs
     averages["eta_r/total"]["includes_einstein"] = true;
   }
   j["averages"] = averages;
-  j["warnings"] = run_warnings(averages);
+  j["warnings"] = run_warnings(averages, sim.steps() > 0 ? double(rec.step_retries()) / sim.steps() : 0.0);
   if (scene.flow.control == FlowControl::stress && averages.contains("shear_rate")) {
     // η_r = (σ_xy/σ0)/γ̂ with the time-averaged rate: the viscosity of the controlled-stress flow curve.
     const double rate = averages["shear_rate"]["mean"].get<double>();

@@ -10,8 +10,13 @@ namespace stribeck {
 // artefact of the step, not a flow: resolved runs measured at most 6 %, the friction chatter that the
 // return mapping had until session 5 reversed 70-100 % of its steps (README, k_n calibration).
 constexpr double kReversalWarning = 0.2;
-// The warnings of summary.json from its steady-state averages: one text per problem, empty when none.
-nlohmann::json run_warnings(const nlohmann::json& averages);
+// Steps redone at a shorter step, per step taken, beyond which the nominal step is warned about: the retried
+// settings of the stiffness sweep redo 2 % of their steps, a truncated Newton with time.retry_failed_steps
+// every step four times (README, "Retried steps").
+constexpr double kRetryWarning = 1.0;
+// The warnings of summary.json from its steady-state averages and the run's step retries per step: one text
+// per problem, empty when none.
+nlohmann::json run_warnings(const nlohmann::json& averages, double retries_per_step = 0);
 
 nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const ObservableRecorder& rec,
                             const RunOutcome& outcome, double wall_seconds);

@@ -34,3 +34,15 @@ TEST_CASE("a steady state whose velocity reverses in more than 20 % of its steps
   CHECK(run_warnings(averages_with_reversals(std::nan(""))).empty());
   CHECK(run_warnings(nlohmann::json::object()).empty());
 }
+
+TEST_CASE("a run that redoes its steps more than once per step on average is warned about", "[summary]") {
+  const nlohmann::json none = nlohmann::json::object();
+  CHECK(run_warnings(none, 0.02).empty());  // the stiffness sweep's retried steps
+  CHECK(run_warnings(none, kRetryWarning).empty());
+  const nlohmann::json w = run_warnings(none, 4.0);  // a truncated Newton halved four times every step
+  REQUIRE(w.size() == 1);
+  const std::string text = w[0].get<std::string>();
+  CHECK(text.find("4.0 times") != std::string::npos);
+  CHECK(text.find("time.retry_failed_steps") != std::string::npos);
+  CHECK(text.find("contact.newton_iterations") != std::string::npos);
+}
