@@ -196,10 +196,14 @@ bool Simulation::shorten_step(StepReport& report) {
     wanted = std::min(wanted, 0.25 * report.dt);
   else if (report.dt <= kRetryFactor * wanted)
     return false;
-  report.dt = wanted;
+  redo_step_at(report, wanted);
+  return true;
+}
+
+void Simulation::redo_step_at(StepReport& report, double dt) {
+  report.dt = dt;
   ++report.retries;
   assembler_->restore_start_histories();
-  return true;
 }
 
 // time.retry_failed_steps. A long fixed step (or a generous displacement bound) holds in sheared flow but not
@@ -213,10 +217,8 @@ bool Simulation::halve_failed_step(StepReport& report) {
   const bool failed = report.newton_unconverged || !report.solve.converged ||
                       !(report.dt * fastest_particle().second <= divergent_displacement());
   if (!failed) return false;
-  report.dt *= 0.5;
-  ++report.retries;
   velocity_ = previous_velocity_;
-  assembler_->restore_start_histories();
+  redo_step_at(report, 0.5 * report.dt);
   return true;
 }
 

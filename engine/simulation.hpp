@@ -115,6 +115,8 @@ class Simulation {
   // Adaptive step control after a solve: true (report.dt shortened, histories back at the start of the step)
   // when the solved motion exceeds the step the last velocities allowed.
   bool shorten_step(StepReport& report);
+  // Both retries: report.dt set, the retry counted, the contact histories back at the start of the step.
+  void redo_step_at(StepReport& report, double dt);
   void solve_stress_controlled(StepReport& report);
   void move(double dt);
   double velocity_correlation() const;
