@@ -194,12 +194,19 @@ std::vector<Column> table_columns(const ScanFile& scan, const std::vector<Point>
       Column& c = real(std::string(obs) + "/" + what);
       for (const Point& p : points) c.reals.push_back(number_at(p.summary, {"averages", obs, what}));
     }
-  Column& steps = cols.emplace_back(Column::integer, "steps");
-  for (const Point& p : points) {
-    const double s = number_at(p.summary, {"steps"});
-    steps.present.push_back(!std::isnan(s));
-    steps.integers.push_back(std::isnan(s) ? -1 : static_cast<long long>(s));
-  }
+  auto count = [&](const std::string& name) {
+    Column& c = cols.emplace_back(Column::integer, name);
+    for (const Point& p : points) {
+      const double s = number_at(p.summary, {name.c_str()});
+      c.present.push_back(!std::isnan(s));
+      c.integers.push_back(std::isnan(s) ? -1 : static_cast<long long>(s));
+    }
+  };
+  count("steps");
+  // The stiffness sweep's figures (README, issue 3's target): steps per strain and how many were redone.
+  Column& per_strain = real("steps_per_unit_strain");
+  for (const Point& p : points) per_strain.reals.push_back(number_at(p.summary, {"steps_per_unit_strain"}));
+  count("step_retries");
   Column& wall = real("seconds/wall");
   for (const Point& p : points) wall.reals.push_back(number_at(p.summary, {"seconds", "wall"}));
   Column& message = text("message");

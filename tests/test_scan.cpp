@@ -168,6 +168,12 @@ TEST_CASE("a scan of four points runs them all, a rerun runs none, a lost point 
     CHECK(r.at("status") == "completed");
     CHECK(std::stod(r.at("eta_r/total/mean")) > 1.0);
     CHECK(std::stol(r.at("steps")) > 0);
+    // The per-strain figures are the point's own summary.json values.
+    std::ifstream in(out / r.at("point") / "summary.json");
+    const nlohmann::json summary = nlohmann::json::parse(in);
+    CHECK(std::stod(r.at("steps_per_unit_strain")) ==
+          Approx(summary.at("steps_per_unit_strain").get<double>()).epsilon(1e-12));
+    CHECK(std::stol(r.at("step_retries")) == summary.at("step_retries").get<long>());
     seen.insert(r.at("point") + "|" + r.at("flow.shear_rate") + "|" + r.at("particles.seed"));
   }
   CHECK(seen == std::set<std::string>{"shear_rate=0.1__seed=1|0.1|1", "shear_rate=0.1__seed=2|0.1|2",
