@@ -252,30 +252,12 @@ TEST_CASE("a contact slid across in one step: exact Newton balances the force of
   scene.contact->newton_tolerance = 1e-12;
   scene.time.dt = 1e-3;
   const double load = 10.0, shear = 5.0;
-  const NormalContactParameters hertz{NormalLawKind::hertz, scene.contact->kn, scene.contact->delta_c};
   const double delta_eq = scene.contact->delta_c * std::pow(load / scene.contact->kn, 2.0 / 3.0);
-  struct Outcome {
-    double balanced = 0, at_positions = 0, slid = 0, misalignment = 0;
-  };
+  using Outcome = testing::SlidContactStep;
   auto one_step = [&](int newton_iterations, NewtonGeometry geometry) {
     scene.contact->newton_iterations = newton_iterations;
     scene.contact->newton_geometry = geometry;
-    Simulation sim(scene, two_spheres(0.01 - delta_eq));
-    sim.set_shear_rate(0.0);
-    Eigen::VectorXd push = Eigen::VectorXd::Zero(12);
-    push.segment<3>(0) = Vec3(load, -shear, 0);
-    push.segment<3>(6) = Vec3(-load, shear, 0);
-    sim.set_external_load(push);
-    sim.step();
-    const Vector12 f =
-        sim.assembler().end_of_step_force(contact_index(sim), 0, sim.velocity(), Assembler::ForcePart::normal);
-    const Vec3 d = sim.box().separation(sim.positions()[0], sim.positions()[1]).d;
-    Outcome out;
-    out.balanced = f.segment<3>(6).dot(d.normalized());
-    out.at_positions = normal_contact_force(0.01 - (d.norm() - 2.0), hertz).force;
-    out.slid = std::abs(d.y());
-    out.misalignment = f.segment<3>(6).normalized().cross(d.normalized()).norm();
-    return out;
+    return testing::slide_contact_one_step(scene, load, shear);
   };
   const Outcome single = one_step(0, NewtonGeometry::linear), linear = one_step(20, NewtonGeometry::linear),
                 exact = one_step(20, NewtonGeometry::exact);

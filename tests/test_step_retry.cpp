@@ -5,11 +5,9 @@
 #include <cmath>
 
 #include "engine/simulation.hpp"
-#include "physics/contact_laws.hpp"
 #include "test_support.hpp"
 
 using namespace stribeck;
-using testing::contact_index;
 using testing::contact_scene;
 using testing::two_spheres;
 
@@ -67,34 +65,13 @@ TEST_CASE("a step whose Newton ran out is redone as the converged half step", "[
   scene.contact->newton_tolerance = 1e-12;
   scene.contact->newton_geometry = NewtonGeometry::exact;
   const double dt = 1e-3, load = 10.0, shear = 5.0;
-  const double delta_eq = scene.contact->delta_c * std::pow(load / scene.contact->kn, 2.0 / 3.0);
-  struct Outcome {
-    StepReport report;
-    Vec3 x0, x1;
-    double balanced = 0, at_positions = 0;
-  };
   auto one_step = [&](double step, int cap, bool retry) {
     scene.time.dt = step;
     scene.time.retry_failed_steps = retry;
     scene.contact->newton_iterations = cap;
-    Simulation sim(scene, two_spheres(0.01 - delta_eq));
-    sim.set_shear_rate(0.0);
-    Eigen::VectorXd push = Eigen::VectorXd::Zero(12);
-    push.segment<3>(0) = Vec3(load, -shear, 0);
-    push.segment<3>(6) = Vec3(-load, shear, 0);
-    sim.set_external_load(push);
-    Outcome out;
-    out.report = sim.step();
-    out.x0 = sim.positions()[0];
-    out.x1 = sim.positions()[1];
-    const Vec3 d = sim.box().separation(out.x0, out.x1).d;
-    const Vector12 f =
-        sim.assembler().end_of_step_force(contact_index(sim), 0, sim.velocity(), Assembler::ForcePart::normal);
-    out.balanced = f.segment<3>(6).dot(d.normalized());
-    const NormalContactParameters hertz{NormalLawKind::hertz, scene.contact->kn, scene.contact->delta_c};
-    out.at_positions = normal_contact_force(0.01 - (d.norm() - 2.0), hertz).force;
-    return out;
+    return testing::slide_contact_one_step(scene, load, shear);
   };
+  using Outcome = testing::SlidContactStep;
   const int full = one_step(dt, 40, false).report.newton_iterations;
   const int half = one_step(0.5 * dt, 40, false).report.newton_iterations;
   INFO("Newton iterations: " << full << " at dt, " << half << " at dt/2");

@@ -14,6 +14,7 @@
 #include "engine/simulation.hpp"
 #include "geometry/vec.hpp"
 #include "io/scene.hpp"
+#include "physics/contact_laws.hpp"
 
 namespace stribeck::testing {
 
@@ -147,6 +148,39 @@ inline Configuration two_spheres(double gap) {
   c.positions = {Vec3(10, 20, 20), Vec3(12 + gap, 20, 20)};
   c.radii = {1.0, 1.0};
   return c;
+}
+
+// One step of two k_n-stiff spheres pressed together by ±load along x and sheared by ∓shear along y, starting at
+// the Hertz deformation of the load, at the scene's fixed dt (tests/test_contact.cpp, "a contact slid across
+// in one step"): the force the step balanced along the end-of-step direction, and the law at the positions
+// the step produced.
+struct SlidContactStep {
+  StepReport report;
+  Vec3 x0, x1;
+  double balanced = 0, at_positions = 0, slid = 0, misalignment = 0;
+};
+
+inline SlidContactStep slide_contact_one_step(const Scene& scene, double load, double shear) {
+  const NormalContactParameters hertz{NormalLawKind::hertz, scene.contact->kn, scene.contact->delta_c};
+  const double delta_eq = scene.contact->delta_c * std::pow(load / scene.contact->kn, 2.0 / 3.0);
+  Simulation sim(scene, two_spheres(scene.contact->asperity_height - delta_eq));
+  sim.set_shear_rate(0.0);
+  Eigen::VectorXd push = Eigen::VectorXd::Zero(12);
+  push.segment<3>(0) = Vec3(load, -shear, 0);
+  push.segment<3>(6) = Vec3(-load, shear, 0);
+  sim.set_external_load(push);
+  SlidContactStep out;
+  out.report = sim.step();
+  out.x0 = sim.positions()[0];
+  out.x1 = sim.positions()[1];
+  const Vec3 d = sim.box().separation(out.x0, out.x1).d;
+  const Vector12 f =
+      sim.assembler().end_of_step_force(contact_index(sim), 0, sim.velocity(), Assembler::ForcePart::normal);
+  out.balanced = f.segment<3>(6).dot(d.normalized());
+  out.at_positions = normal_contact_force(scene.contact->asperity_height - (d.norm() - 2.0), hertz).force;
+  out.slid = std::abs(d.y());
+  out.misalignment = f.segment<3>(6).normalized().cross(d.normalized()).norm();
+  return out;
 }
 
 }  // namespace stribeck::testing
