@@ -40,7 +40,10 @@ PairResponse AsperityContact::evaluate(const PairGeometry& g, const PairKinemati
   // A spring beyond the cap of the new normal force is brought back to it; whether the contact slides is
   // decided by the end-of-step spring alone (advance), so a contact that advance found sticking stays so.
   if (p_.kt * history.spring.norm() > limit) history.spring *= limit / (p_.kt * history.spring.norm());
-  if (history.sliding) {
+  // μ = 0 (friction "none", or a law clamped to μ_min = 0) holds no tangential force at all. Such a contact
+  // must not stick, not even in its first step, when its spring is still zero: the implicit spring would lock
+  // the contact point for that step and act as friction in the force balance and the stress.
+  if (history.sliding || limit == 0) {
     // Sliding: the full Coulomb force along the spring, explicit (DESIGN §5 return mapping).
     const double length = history.spring.norm();
     if (length > 0) {

@@ -96,6 +96,33 @@ TEST_CASE("a driven contact sticks below μF_n and slides above it with |F_t| ca
 // return mapping on the end-of-step spring alone then flips the Coulomb force every step (the slip reverses,
 // the trial spring points the other way and is still beyond the cap), a two-step chatter. The slip reversing
 // against the friction is the discrete sign that the continuous slip passed through zero, where it sticks.
+// μ = 0 holds no tangential force, so a contact must slide freely from its first step, when its spring is still
+// zero. Until session 11 that step assembled the sticking spring: the contact point was locked for one step, a
+// friction force that every new contact of a frictionless (or μ-clamped) suspension felt once.
+TEST_CASE("a contact with μ = 0 carries no tangential force, not even in its first step", "[contact][friction]") {
+  const double load = 10.0, shear = 2.0;
+  for (FrictionLaw law : {FrictionLaw::none, FrictionLaw::log_decay}) {
+    Scene scene = contact_scene(law);
+    scene.lubrication.reset();  // drag alone: each sphere then moves at U = F / (6πη0 a) = F
+    // log_decay clamps to μ_min = 0 beyond X = F_n/k_n = e^{-0.6}: take X = 0.8.
+    if (law == FrictionLaw::log_decay) scene.contact->kn = load / 0.8;
+    scene.time.dt = 1e-3;
+    const double delta_eq = scene.contact->delta_c * std::pow(load / scene.contact->kn, 2.0 / 3.0);
+    Simulation sim(scene, two_spheres(scene.contact->asperity_height - delta_eq));
+    sim.set_shear_rate(0.0);
+    sim.set_external_load(testing::squeeze_and_shear(load, shear));
+    sim.step();
+    REQUIRE(sim.assembler().history(0)->in_contact);
+    CHECK(sim.assembler().history(0)->mu == 0.0);
+    const Vector12 ft = sim.assembler().end_of_step_force(contact_index(sim), 0, sim.velocity(),
+                                                          Assembler::ForcePart::tangential);
+    CHECK(ft.norm() == 0.0);
+    // Sphere i is pushed along +y and j along -y: each moves freely at the load over the drag.
+    CHECK(sim.velocity()(1) == Approx(shear).epsilon(1e-12));
+    CHECK(sim.velocity()(7) == Approx(-shear).epsilon(1e-12));
+  }
+}
+
 TEST_CASE("a sliding contact whose drive drops below μF_n sticks instead of chattering", "[contact][friction]") {
   const double normal_load = 10.0, mu = 0.5, kt = 1000.0 / 5e-4;
   Scene scene = contact_scene(FrictionLaw::constant, mu);
