@@ -147,14 +147,19 @@ StiffRun run_stiff_friction(const std::string& sliding, double dt) {
 
 // This was 20x (1e-4) while sliding contacts could not stick again (the chatter of test_contact.cpp): the
 // faster motion of the frictional contacts that now stick leaves implicit sliding 2x.
+// The explicit limit lies near 1e-5 and its path depends on round-off: on one machine 1e-5 diverged, on another
+// (session 11) it ran the 100 steps and 1.5e-5 diverged at step 16. The large step is therefore 2e-5, where
+// the explicit run diverges within 10 steps on both. Implicit sliding is not stable at every step below its own
+// limit either: on the second machine 1.5e-5 ran but reached an overlap of 0.0127, 2e-5 stayed at 0.0018, and
+// 3e-5 diverged.
 TEST_CASE("at k_n = 1e5 implicit sliding runs at the step where explicit μF_n diverges", "[contact][friction][gmres]") {
   const StiffRun small_explicit = run_stiff_friction("explicit", 5e-6);
   INFO("explicit, dt 5e-6: " << small_explicit.message);
   CHECK_FALSE(small_explicit.diverged);
-  const StiffRun large_explicit = run_stiff_friction("explicit", 1e-5);
+  const StiffRun large_explicit = run_stiff_friction("explicit", 2e-5);
   CHECK(large_explicit.diverged);
-  const StiffRun large_implicit = run_stiff_friction("implicit", 1e-5);
-  INFO("implicit, dt 1e-5: " << large_implicit.message << ", worst overlap " << large_implicit.worst_overlap);
+  const StiffRun large_implicit = run_stiff_friction("implicit", 2e-5);
+  INFO("implicit, dt 2e-5: " << large_implicit.message << ", worst overlap " << large_implicit.worst_overlap);
   CHECK_FALSE(large_implicit.diverged);
   CHECK(large_implicit.worst_overlap < 0.01);
 }
