@@ -86,44 +86,80 @@ void Assembler::assemble(const AssemblyParameters& params, const std::vector<dou
   build_system(radii, external);
 }
 
+// The pair where the velocity v (12, affine part included) puts it at the end of the step, x^n + dt (U + U_aff).
+// The exact gap there has a second-order part dt² |Q Δu|²/(2r) that the straight-line gap h + dt n·Δu misses; at
+// stiff contacts it is comparable to the deformation, so a step balanced on the straight-line gap ends with its
+// contacts unloaded or open. The exact gap's gradient in Δu is the end-of-step direction, which then carries the law.
+PairGeometry Assembler::ahead(std::size_t p, const Vector12& v, bool exact_geometry) const {
+  const PairGeometry& g = geometry_[p];
+  PairGeometry at = g;
+  if (exact_geometry) {
+    at.d = g.d + params_.dt * (v.segment<3>(6) - v.segment<3>(0));
+    at.r = at.d.norm();
+    at.n = at.d / at.r;
+    at.h = at.r - g.ai - g.aj;
+  } else {
+    at.h = g.h + params_.dt * normal_operator(g.n).dot(v);
+    at.r = g.r + (at.h - g.h);
+    at.d = at.r * g.n;
+  }
+  return at;
+}
+
+PairResponse Assembler::law_ahead(std::size_t c, std::size_t p, const PairGeometry& at) const {
+  ContactHistory copy = any_history_ ? histories_[p] : ContactHistory{};
+  return components_[c]->evaluate(at, PairKinematics{}, params_.dt, copy);
+}
+
 void Assembler::relinearise(const std::vector<double>& radii, const Eigen::VectorXd& iterate,
                             const Eigen::VectorXd* external, bool exact_geometry) {
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
-    const PairGeometry& g = geometry_[p];
-    const Vector12 v = gather(p, iterate) + affine_velocity(g.d, params_.shear_rate);
-    // The pair where the iterate puts it at the end of the step, x^n + dt (U + U_aff). The exact gap there has
-    // a second-order part dt² |Q Δu|²/(2r) that the straight-line gap h + dt n·Δu misses; at stiff contacts it
-    // is comparable to the deformation, so a step balanced on the straight-line gap ends with its contacts
-    // unloaded or open. The exact gap's gradient in Δu is the end-of-step direction, which then carries the law.
-    PairGeometry ahead = g;
-    if (exact_geometry) {
-      ahead.d = g.d + params_.dt * (v.segment<3>(6) - v.segment<3>(0));
-      ahead.r = ahead.d.norm();
-      ahead.n = ahead.d / ahead.r;
-      ahead.h = ahead.r - g.ai - g.aj;
-    } else {
-      ahead.h = g.h + params_.dt * normal_operator(g.n).dot(v);
-      ahead.r = g.r + (ahead.h - g.h);
-      ahead.d = ahead.r * g.n;
-    }
-    law_direction_[p] = ahead.n;
-    const double separation_rate = normal_operator(ahead.n).dot(v);
+    const Vector12 v = gather(p, iterate) + affine_velocity(geometry_[p].d, params_.shear_rate);
+    const PairGeometry at = ahead(p, v, exact_geometry);
+    law_direction_[p] = at.n;
+    const double separation_rate = normal_operator(at.n).dot(v);
     for (std::size_t c = 0; c < components_.size(); ++c) {
       PairResponse& r = responses_[c][p];
       if (r.has_resistance) continue;
       // The law's value and tangent at the predicted gap, written in the x^n form F - dt k b·(V + V_aff)
       // so that the solve, the stress and the histories use it unchanged.
-      ContactHistory copy = any_history_ ? histories_[p] : ContactHistory{};
-      const PairResponse at = components_[c]->evaluate(ahead, PairKinematics{}, params_.dt, copy);
-      const double force = at.normal_force + params_.dt * at.normal_stiffness * separation_rate;
+      const PairResponse law = law_ahead(c, p, at);
+      const double force = law.normal_force + params_.dt * law.normal_stiffness * separation_rate;
       r.normal_force = force;
-      r.normal_stiffness = at.normal_stiffness;
+      r.normal_stiffness = law.normal_stiffness;
       // An implicit-sliding Coulomb force is μŝ times the linearised normal force; keep its constant part
       // on the re-linearised law, or an opening contact would keep its start-of-step friction.
       if (r.tangential_per_normal.squaredNorm() > 0) r.tangential_force = force * r.tangential_per_normal;
     }
   }
   build_system(radii, external);
+}
+
+// r(V) = F^ext - drag V + Σ pair forces, each normal law at the end-of-step separation itself rather than its
+// linearisation. It is minus the gradient of the step's potential (dissipation, springs and the laws' energies
+// at the end of the step), so a Newton line search can follow it (Simulation::newton). Everything but the
+// normal laws is linear in V and already assembled, so r is the assembled residual b - A V with each law's
+// linearisation swapped for its value: one product and one law evaluation per pair.
+Eigen::VectorXd Assembler::exact_residual(const Eigen::VectorXd& velocity) const {
+  Eigen::VectorXd r(velocity.size());
+  pattern_.matrix().multiply(velocity.data(), r.data());
+  r = rhs_ - r;
+  for (std::size_t p = 0; p < pairs_.size(); ++p) {
+    const Vector12 v = gather(p, velocity) + affine_velocity(geometry_[p].d, params_.shear_rate);
+    const PairGeometry at = ahead(p, v, true);
+    const Vector12 b_law = normal_operator(law_direction_[p]), b_at = normal_operator(at.n);
+    const double rate = b_law.dot(v);
+    Vector12 f = Vector12::Zero();
+    for (std::size_t c = 0; c < components_.size(); ++c) {
+      const PairResponse& lin = responses_[c][p];
+      if (lin.has_resistance) continue;
+      const double linearised = lin.normal_force - (params_.implicit ? params_.dt * lin.normal_stiffness * rate : 0.0);
+      f += law_ahead(c, p, at).normal_force * b_at - linearised * b_law;
+    }
+    r.segment<6>(6 * pairs_[p].i) += f.head<6>();
+    r.segment<6>(6 * pairs_[p].j) += f.tail<6>();
+  }
+  return r;
 }
 
 void Assembler::build_system(const std::vector<double>& radii, const Eigen::VectorXd* external) {

@@ -36,6 +36,11 @@ class Assembler {
   void relinearise(const std::vector<double>& radii, const Eigen::VectorXd& iterate, const Eigen::VectorXd* external,
                    bool exact_geometry);
 
+  // The end-of-step force balance at `velocity` with every normal law at the exact end-of-step separation
+  // (lubrication, springs, sliding forces and the external load as assembled): zero where exact-geometry
+  // Newton has converged. The assembled system must have no sliding coupling.
+  Eigen::VectorXd exact_residual(const Eigen::VectorXd& velocity) const;
+
   // The right-hand side of the assembled system at another shear rate (it is affine in γ̇; the matrix is
   // not affected): stress control solves for the rate that gives the target stress.
   Eigen::VectorXd rhs_at(double shear_rate, const Eigen::VectorXd* external) const;
@@ -75,6 +80,10 @@ class Assembler {
 
  private:
   void build_system(const std::vector<double>& radii, const Eigen::VectorXd* external);
+  // Pair p where the pair velocity v (affine part included) puts it at the end of the step (relinearise).
+  PairGeometry ahead(std::size_t p, const Vector12& v, bool exact_geometry) const;
+  // Component c's law at that position, with a copy of the pair's history.
+  PairResponse law_ahead(std::size_t c, std::size_t p, const PairGeometry& at) const;
   // A pair's generalised force: its normal laws' force along law_direction_, the tangential force on the
   // contact point at x^n.
   Vector12 law_force(std::size_t p, double normal_force, const Vec3& tangential_force) const;

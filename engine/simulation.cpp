@@ -9,6 +9,7 @@
 #include "engine/interactions.hpp"
 #include "engine/solver_factory.hpp"
 #include "solver/flexible_gmres.hpp"
+#include "solver/line_search.hpp"
 
 namespace stribeck {
 
@@ -161,6 +162,7 @@ void Simulation::solve_stress_controlled(StepReport& report) {
 bool Simulation::newton(StepReport& report, const Eigen::VectorXd* external) {
   if (!scene_.contact || scene_.time.scheme != Scheme::implicit) return false;
   const bool exact = scene_.contact->newton_geometry == NewtonGeometry::exact;
+  const bool search = exact && scene_.contact->newton_damping == NewtonDamping::line_search;
   report.newton_unconverged = false;
   Eigen::VectorXd iterate = velocity_;
   double last_change = std::numeric_limits<double>::infinity();
@@ -175,13 +177,38 @@ bool Simulation::newton(StepReport& report, const Eigen::VectorXd* external) {
     report.newton_unconverged =
         change > scene_.contact->newton_tolerance * std::max(velocity_.cwiseAbs().maxCoeff(), shear_rate_);
     if (!report.newton_unconverged) break;
-    if (exact && change > last_change)
+    if (search && line_search_applies())
+      iterate += newton_step_length(iterate, report) * (velocity_ - iterate);
+    else if (exact && !search && change > last_change)
       iterate += 0.5 * (velocity_ - iterate);
     else
       iterate = velocity_;
     last_change = change;
   }
   return false;
+}
+
+// The line search needs the step to be the minimum of a potential: not with the non-symmetric implicit-sliding
+// coupling, and not under stress control, where the rate moves with every solve.
+bool Simulation::line_search_applies() const {
+  return !assembler_->has_coupling() && scene_.flow.control != FlowControl::stress;
+}
+
+// Along the Newton direction d = V - iterate the step's potential has slope -d·r(iterate + α d), r the exact
+// end-of-step residual; at α = 0 that is -d·(b - A iterate), the system just solved being linearised there.
+double Simulation::newton_step_length(const Eigen::VectorXd& iterate, StepReport& report) {
+  const auto t0 = Clock::now();
+  const Eigen::VectorXd d = velocity_ - iterate;
+  Eigen::VectorXd product;
+  apply_system(iterate, product);
+  const double slope0 = -d.dot(assembler_->rhs() - product);
+  auto slope = [&](double alpha) {
+    return -d.dot(assembler_->exact_residual(iterate + alpha * d));
+  };
+  const LineSearchResult found = line_search(slope, slope0, slope(1.0));
+  report.line_search_evaluations += found.evaluations + 1;
+  seconds_.assembly += seconds_since(t0);
+  return found.step;
 }
 
 // The step size came from the last step's velocities; when this step's are much larger (the first step,

@@ -34,7 +34,8 @@ struct StepReport {
   int fixed_point_passes = 0;
   int retries = 0;  // step redone at a smaller dt (adaptive step control, time.retry_failed_steps)
   int newton_iterations = 0;
-  bool newton_unconverged = false;  // the iterations ran out before contact.newton_tolerance was met
+  bool newton_unconverged = false;
+  int line_search_evaluations = 0;  // exact residuals evaluated by the Newton line search  // the iterations ran out before contact.newton_tolerance was met
   int factorizations = 0;  // over every solve of the step (passes, Newton, retries)
   SolveStats solve;
   double max_overlap = 0;  // largest base-sphere overlap -h over listed pairs at the start of the step
@@ -112,6 +113,9 @@ class Simulation {
   void check_step(const StepReport& report) const;
   // True when an iterate called for a shorter step (shorten_step): the step is redone.
   bool newton(StepReport& report, const Eigen::VectorXd* external);
+  bool line_search_applies() const;
+  // contact.newton_damping = "line_search": the fraction of the Newton update V - iterate to go.
+  double newton_step_length(const Eigen::VectorXd& iterate, StepReport& report);
   // Adaptive step control after a solve: true (report.dt shortened, histories back at the start of the step)
   // when the solved motion exceeds the step the last velocities allowed.
   bool shorten_step(StepReport& report);

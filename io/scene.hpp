@@ -75,6 +75,7 @@ enum class SlidingScheme { explicit_normal_force, implicit_normal_force };
 // (DESIGN §5's linearisation about x^n, iterated). "exact": the separation |d + dt Δu| the iterate gives at the
 // end of the step, along its direction there (backward Euler in the separations; README "Newton geometry").
 enum class NewtonGeometry { linear, exact };
+enum class NewtonDamping { halving, line_search };
 
 struct ContactSection {
   NormalLaw normal = NormalLaw::hertz;
@@ -95,6 +96,9 @@ struct ContactSection {
   int newton_iterations = 0;      // extra re-linearisations about the end-of-step state
   double newton_tolerance = 1e-6;
   NewtonGeometry newton_geometry = NewtonGeometry::linear;
+  // Globalisation of exact-geometry Newton: "line_search" finds the minimum of the step's potential along each
+  // Newton direction; "halving" (sessions 9-10) goes half way when an update grew (Simulation::newton).
+  NewtonDamping newton_damping = NewtonDamping::line_search;
 };
 
 enum class SolverBackend { cholmod, petsc };

@@ -560,6 +560,8 @@ Schema<ContactSection> contact_schema() {
       real("newton_tolerance", &K::newton_tolerance, above(0)),
       choice("newton_geometry", &K::newton_geometry,
              {{"linear", NewtonGeometry::linear}, {"exact", NewtonGeometry::exact}}),
+      choice("newton_damping", &K::newton_damping,
+             {{"halving", NewtonDamping::halving}, {"line_search", NewtonDamping::line_search}}),
   };
   s.finish = [](K& k, const Context& c) {
     if (!c.has("delta_c")) {

@@ -38,7 +38,7 @@ auto tie(const VanDerWaalsSection& s) { return std::tie(s.strength, s.epsilon, s
 auto tie(const ContactSection& s) {
   return std::tie(s.normal, s.kn, s.asperity_height, s.delta_c, s.kt, s.friction, s.mu, s.mu_min, s.mu_max,
                   s.log_a, s.log_b, s.sliding, s.fixed_point_passes, s.newton_iterations, s.newton_tolerance,
-                  s.newton_geometry);
+                  s.newton_geometry, s.newton_damping);
 }
 auto tie(const SolverSection& s) {
   return std::tie(s.backend, s.ordering, s.supernodal, s.threads, s.residual_limit);
@@ -275,6 +275,8 @@ TEST_CASE("overrides change values and enable sections", "[scene]") {
     CHECK_THAT(bad_choice, Contains("solver.ordering = \"colamd\"") && Contains("\"amd\", \"metis\""));
     const std::string bad_geometry = message_of([] { read_scene(kGood, {"contact.newton_geometry=curved"}); });
     CHECK_THAT(bad_geometry, Contains("contact.newton_geometry = \"curved\"") && Contains("\"linear\", \"exact\""));
+    const std::string bad_damping = message_of([] { read_scene(kGood, {"contact.newton_damping=armijo"}); });
+    CHECK_THAT(bad_damping, Contains("contact.newton_damping = \"armijo\"") && Contains("\"halving\", \"line_search\""));
   }
 }
 
