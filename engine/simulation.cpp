@@ -179,7 +179,7 @@ bool Simulation::newton(StepReport& report, const Eigen::VectorXd* external) {
     if (!report.newton_unconverged) break;
     if (search && line_search_applies())
       iterate += newton_step_length(iterate, report) * (velocity_ - iterate);
-    else if (exact && !search && change > last_change)
+    else if (exact && change > last_change)
       iterate += 0.5 * (velocity_ - iterate);
     else
       iterate = velocity_;

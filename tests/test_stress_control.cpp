@@ -69,3 +69,25 @@ TEST_CASE("stress control at the stress of a rate-controlled run recovers its ra
                                  << " ± " << rate.error);
   CHECK(std::abs(rate.mean - 0.1) <= 3 * combined);
 }
+
+// Under stress control the rate changes with every solve, so the step is no minimum of one potential and the
+// Newton line search does not apply: exact Newton falls back to halving, and the target still holds.
+TEST_CASE("stress control with exact Newton: no line search, the target stress every step", "[stress-control][newton]") {
+  Scene scene = base_scene();
+  scene.flow.control = FlowControl::stress;
+  scene.flow.stress = 50.0;
+  scene.contact = ContactSection{};
+  scene.contact->newton_geometry = NewtonGeometry::exact;
+  scene.contact->newton_iterations = 40;
+  scene.contact->newton_tolerance = 1e-4;
+  REQUIRE(scene.contact->newton_damping == NewtonDamping::line_search);
+  Simulation sim(scene, small_suspension());
+  int newton = 0;
+  for (int k = 0; k < 50; ++k) {
+    const StepReport report = sim.step();
+    newton += report.newton_iterations;
+    CHECK(report.line_search_evaluations == 0);
+    REQUIRE(sim.stress().total()(0, 1) * 6 * kPi == Approx(50.0).epsilon(1e-8));
+  }
+  CHECK(newton > 0);
+}
