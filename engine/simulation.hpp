@@ -34,8 +34,8 @@ struct StepReport {
   int fixed_point_passes = 0;
   int retries = 0;  // step redone at a smaller dt (adaptive step control, time.retry_failed_steps)
   int newton_iterations = 0;
-  bool newton_unconverged = false;
-  int line_search_evaluations = 0;  // exact residuals evaluated by the Newton line search  // the iterations ran out before contact.newton_tolerance was met
+  bool newton_unconverged = false;  // the iterations ran out before contact.newton_tolerance was met
+  int line_search_evaluations = 0;  // exact residuals evaluated by the Newton line search
   int factorizations = 0;  // over every solve of the step (passes, Newton, retries)
   SolveStats solve;
   double max_overlap = 0;  // largest base-sphere overlap -h over listed pairs at the start of the step
