@@ -37,7 +37,7 @@ using Clock = std::chrono::steady_clock;
 
 constexpr const char* kObservables[] = {"eta_r/total",      "eta_r/hydrodynamic", "eta_r/contact",
                                         "eta_r/noncontact", "N1", "N2", "microstructure/contact_number",
-                                        "velocity/reversal_fraction"};
+                                        "microstructure/sliding_fraction", "velocity/reversal_fraction"};
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr const char* kCheckpoint = kCheckpointFile;
 
