@@ -19,6 +19,8 @@ d1e-2_fp1|time.max_displacement=0.01 contact.fixed_point_passes=1
 d1e-2_fp2|time.max_displacement=0.01 contact.fixed_point_passes=2
 d3e-2_fp2|time.max_displacement=0.03 contact.fixed_point_passes=2
 d1e-2_newton2|time.max_displacement=0.01 contact.newton_iterations=2
+d1e-2_newton2_cg_pbjacobi_1e-4|time.max_displacement=0.01 contact.newton_iterations=2 solver.backend=petsc solver.pc=pbjacobi solver.rtol=1e-4 solver.residual_limit=1e-3
+d5e-2_exact_newton|time.max_displacement=0.05 contact.newton_geometry=exact contact.newton_iterations=40 contact.newton_tolerance=1e-4
 d1e-2_cg_icc_1e-6|time.max_displacement=0.01 solver.backend=petsc solver.pc=icc solver.rtol=1e-6 solver.residual_limit=1e-5
 d1e-2_cg_icc_1e-4|time.max_displacement=0.01 solver.backend=petsc solver.pc=icc solver.rtol=1e-4 solver.residual_limit=1e-3
 d1e-2_cg_pbjacobi_1e-4|time.max_displacement=0.01 solver.backend=petsc solver.pc=pbjacobi solver.rtol=1e-4 solver.residual_limit=1e-3
