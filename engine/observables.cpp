@@ -67,6 +67,8 @@ void ObservableRecorder::add_step(const Simulation& sim, const StepReport& repor
   ++steps_in_interval_;
   interval_residual_ = std::max(interval_residual_, report.solve.relative_residual);
   max_residual_ = std::max(max_residual_, report.solve.relative_residual);
+  interval_overlap_ = std::max(interval_overlap_, report.max_overlap);
+  if (report.max_overlap > worst_overlap_.value) worst_overlap_ = {report.max_overlap, report.start_strain, report.start_step};
   fixed_point_passes_ += report.fixed_point_passes;
   if (report.fixed_point_passes > 0) ++steps_with_passes_;
   step_retries_ += report.retries;
@@ -83,6 +85,7 @@ std::map<std::string, double> ObservableRecorder::close_interval(const Simulatio
   for (auto& [name, sum] : per_step_sums_) out[name] = sum / steps_in_interval_;
   per_step_sums_.clear();
   out["solver/max_relative_residual"] = interval_residual_;
+  out["worst_overlap"] = interval_overlap_;
   out["lees_edwards_offset"] = sim.box().offset();
   last_histograms_.clear();
   for (auto& [name, sum] : histogram_sums_) {
@@ -106,6 +109,7 @@ std::map<std::string, double> ObservableRecorder::close_interval(const Simulatio
   weight_ = 0;
   steps_in_interval_ = 0;
   interval_residual_ = 0;
+  interval_overlap_ = 0;
   return out;
 }
 
@@ -119,6 +123,7 @@ void ObservableRecorder::save(ArchiveWriter& out) const {
   out.put(weight_);
   out.put(std::int64_t(steps_in_interval_));
   out.put(interval_residual_);
+  out.put(interval_overlap_);
   out.put(strains_);
   out.put(steps_);
   out.put(times_);
@@ -127,6 +132,9 @@ void ObservableRecorder::save(ArchiveWriter& out) const {
                  outer_iterations_})
     out.put(std::int64_t(v));
   out.put(max_residual_);
+  out.put(worst_overlap_.value);
+  out.put(worst_overlap_.strain);
+  out.put(std::int64_t(worst_overlap_.step));
 }
 
 void ObservableRecorder::restore(ArchiveReader& in) {
@@ -139,6 +147,7 @@ void ObservableRecorder::restore(ArchiveReader& in) {
   weight_ = in.get_double();
   steps_in_interval_ = in.get_int();
   interval_residual_ = in.get_double();
+  interval_overlap_ = in.get_double();
   strains_ = in.get_doubles();
   steps_ = in.get_doubles();
   times_ = in.get_doubles();
@@ -147,6 +156,9 @@ void ObservableRecorder::restore(ArchiveReader& in) {
                   &steps_with_newton_, &outer_iterations_})
     *v = in.get_int();
   max_residual_ = in.get_double();
+  worst_overlap_.value = in.get_double();
+  worst_overlap_.strain = in.get_double();
+  worst_overlap_.step = in.get_int();
 }
 
 std::map<std::string, std::vector<double>> ObservableRecorder::steady_histograms(double from) const {

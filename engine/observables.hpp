@@ -41,6 +41,15 @@ class ObservableRecorder {
   long steps_with_newton() const { return steps_with_newton_; }
   long outer_iterations() const { return outer_iterations_; }
   double max_residual() const { return max_residual_; }
+  // The largest base-sphere overlap of any step since the run began (the stability criterion of DESIGN §7 and
+  // issue 3), where the "max_overlap" series holds interval means of the per-step largest overlap that hide spikes.
+  // Strain and step are those of the configuration it was found in, as in the divergence message.
+  struct WorstOverlap {
+    double value = 0;
+    double strain = 0;
+    long step = 0;
+  };
+  const WorstOverlap& worst_overlap() const { return worst_overlap_; }
   long fallbacks() const { return fallbacks_; }
 
  private:
@@ -53,6 +62,7 @@ class ObservableRecorder {
   double weight_ = 0;
   long steps_in_interval_ = 0;
   double interval_residual_ = 0;
+  double interval_overlap_ = 0;
   std::vector<double> strains_, steps_, times_;
   std::map<std::string, std::vector<double>> series_;
   long fixed_point_passes_ = 0;
@@ -62,6 +72,7 @@ class ObservableRecorder {
   long outer_iterations_ = 0;  // GMRES iterations of implicit sliding
   long fallbacks_ = 0;
   double max_residual_ = 0;
+  WorstOverlap worst_overlap_;
 };
 
 }  // namespace stribeck

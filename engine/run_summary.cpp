@@ -104,6 +104,8 @@ nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const Obs
   j["steady_histograms"] = hist;
   j["simplicial_fallbacks"] = rec.fallbacks();
   j["max_relative_residual"] = rec.max_residual();
+  const ObservableRecorder::WorstOverlap& worst = rec.worst_overlap();
+  j["worst_overlap"] = {{"value", worst.value}, {"strain", worst.strain}, {"step", worst.step}};
   const PhaseSeconds& s = sim.seconds();
   j["seconds"] = {{"neighbour_search", s.neighbour}, {"assembly", s.assembly}, {"analysis", s.analysis},
                   {"factorization", s.factorization}, {"solve", s.solve}, {"stress_and_motion", s.other},

@@ -282,6 +282,8 @@ StepReport Simulation::step() {
   auto t0 = Clock::now();
   assembler_->update_geometry(box_, x_, a_);
   std::size_t worst = 0;
+  report.start_strain = strain_;
+  report.start_step = step_;
   for (std::size_t p = 0; p < assembler_->pair_count(); ++p) {
     const double overlap = -assembler_->geometry(p).h;
     if (overlap > report.max_overlap) {

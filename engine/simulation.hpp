@@ -39,6 +39,8 @@ struct StepReport {
   int factorizations = 0;  // over every solve of the step (passes, Newton, retries)
   SolveStats solve;
   double max_overlap = 0;  // largest base-sphere overlap -h over listed pairs at the start of the step
+  double start_strain = 0;  // strain and steps done when the step began: where max_overlap was measured
+  long start_step = 0;
   // V'·V'_prev / (|V'| |V'_prev|), the non-affine velocities (translations and rotations, a ~ 1) of this and
   // the last step. Resolved overdamped motion changes little within a step (≈ 1); a step past what its
   // linearised contacts resolve alternates between two motions and drives it negative. 1 on the first step.

@@ -1,9 +1,13 @@
-// summary.json's warnings: the contract of run_warnings on the steady-state averages.
+// summary.json: the contract of run_warnings on the steady-state averages, and the worst overlap of a run.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <unistd.h>
 
 #include "engine/run_summary.hpp"
+#include "io/binary_archive.hpp"
 
 using namespace stribeck;
 
@@ -45,4 +49,75 @@ TEST_CASE("a run that redoes its steps more than once per step on average is war
   CHECK(text.find("4.0 times") != std::string::npos);
   CHECK(text.find("time.retry_failed_steps") != std::string::npos);
   CHECK(text.find("contact.newton_iterations") != std::string::npos);
+}
+
+TEST_CASE("the worst overlap is the largest per-step overlap, kept with its strain across a checkpoint",
+          "[summary]") {
+  // Two unit spheres in Hertz contact (k_n = 1: the base spheres overlap beyond F_n = (h_r/δ_c)^{3/2} ≈ 89)
+  // pressed by a load that rises to 200 and falls again, so that the worst overlap lies inside the run,
+  // not at its end.
+  Scene scene;
+  scene.lubrication = LubricationSection{};
+  ContactSection contact;
+  contact.kn = 1.0;
+  contact.friction = FrictionLaw::none;
+  scene.contact = contact;
+  scene.time.dt = 0.01;
+  Configuration c;
+  c.box = Vec3(40, 40, 40);
+  c.positions = {Vec3(20, 20, 10), Vec3(20, 20, 12.005)};
+  c.radii = {1.0, 1.0};
+  Simulation sim(scene, c);
+  // Along the vorticity axis the pair feels neither the strain nor the rotation of the flow, but the strain advances.
+  sim.set_shear_rate(0.5);
+  ObservableRecorder rec(contact.asperity_height);
+  const int steps = 200, interval = 25;
+  ObservableRecorder::WorstOverlap expected;
+  double interval_worst = 0;
+  for (int k = 0; k < steps; ++k) {
+    const double load = 200 * std::sin(M_PI * (k + 0.5) / steps);
+    sim.set_external_forces({Vec3(0, 0, load), Vec3(0, 0, -load)});
+    const double strain = sim.strain();
+    const long done = sim.steps();
+    const StepReport r = sim.step();
+    rec.add_step(sim, r);
+    interval_worst = std::max(interval_worst, r.max_overlap);
+    if (r.max_overlap > expected.value) expected = {r.max_overlap, strain, done};
+    if ((k + 1) % interval == 0) {
+      const std::map<std::string, double> out = rec.close_interval(sim);
+      CHECK(out.at("worst_overlap") == interval_worst);
+      CHECK(out.at("max_overlap") <= interval_worst);  // the interval mean of the per-step largest overlap
+      interval_worst = 0;
+    }
+  }
+  INFO("worst overlap " << expected.value << " at step " << expected.step);
+  REQUIRE(expected.value > 1e-3);
+  REQUIRE(expected.step > interval);
+  REQUIRE(expected.step < steps - interval);
+  const ObservableRecorder::WorstOverlap& worst = rec.worst_overlap();
+  CHECK(worst.value == expected.value);
+  CHECK(worst.strain == expected.strain);
+  CHECK(worst.step == expected.step);
+  CHECK(worst.strain == Approx(0.5 * 0.01 * expected.step).epsilon(1e-12));
+  RunOutcome completed;
+  completed.completed = true;
+  const nlohmann::json j = summary_json(scene, sim, rec, completed, 1.0);
+  CHECK(j["worst_overlap"]["value"].get<double>() == expected.value);
+  CHECK(j["worst_overlap"]["step"].get<long>() == expected.step);
+
+  // A restart from a checkpoint reports the worst overlap of the whole run, not of its own part.
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("stribeck_worst_" + std::to_string(getpid()) + ".bin")).string();
+  {
+    ArchiveWriter out(path);
+    rec.save(out);
+    out.commit();
+  }
+  ObservableRecorder restored(contact.asperity_height);
+  ArchiveReader in(path);
+  restored.restore(in);
+  std::filesystem::remove(path);
+  CHECK(restored.worst_overlap().value == expected.value);
+  CHECK(restored.worst_overlap().strain == expected.strain);
+  CHECK(restored.worst_overlap().step == expected.step);
 }
