@@ -207,6 +207,9 @@ std::vector<Column> table_columns(const ScanFile& scan, const std::vector<Point>
   Column& per_strain = real("steps_per_unit_strain");
   for (const Point& p : points) per_strain.reals.push_back(number_at(p.summary, {"steps_per_unit_strain"}));
   count("step_retries");
+  // The stability criterion's figure (overlap below h_r), which the interval means of max_overlap understate.
+  Column& worst = real("worst_overlap");
+  for (const Point& p : points) worst.reals.push_back(number_at(p.summary, {"worst_overlap", "value"}));
   Column& wall = real("seconds/wall");
   for (const Point& p : points) wall.reals.push_back(number_at(p.summary, {"seconds", "wall"}));
   Column& message = text("message");

@@ -177,6 +177,8 @@ TEST_CASE("a scan of four points runs them all, a rerun runs none, a lost point 
     const auto& sliding = summary.at("averages").at("microstructure/sliding_fraction");
     CHECK(std::stod(r.at("microstructure/sliding_fraction/mean")) ==
           Approx(sliding.at("mean").get<double>()).margin(1e-15));
+    CHECK(std::stod(r.at("worst_overlap")) ==
+          Approx(summary.at("worst_overlap").at("value").get<double>()).margin(1e-15));
     seen.insert(r.at("point") + "|" + r.at("flow.shear_rate") + "|" + r.at("particles.seed"));
   }
   CHECK(seen == std::set<std::string>{"shear_rate=0.1__seed=1|0.1|1", "shear_rate=0.1__seed=2|0.1|2",
