@@ -68,7 +68,8 @@ void ObservableRecorder::add_step(const Simulation& sim, const StepReport& repor
   interval_residual_ = std::max(interval_residual_, report.solve.relative_residual);
   max_residual_ = std::max(max_residual_, report.solve.relative_residual);
   interval_overlap_ = std::max(interval_overlap_, report.max_overlap);
-  if (report.max_overlap > worst_overlap_.value) worst_overlap_ = {report.max_overlap, report.start_strain, report.start_step};
+  if (report.max_overlap > worst_overlap_.value)
+    worst_overlap_ = {report.max_overlap, report.start_strain, report.start_step};
   fixed_point_passes_ += report.fixed_point_passes;
   if (report.fixed_point_passes > 0) ++steps_with_passes_;
   step_retries_ += report.retries;

@@ -11,6 +11,7 @@ namespace stribeck {
 namespace {
 // 2: the recorder also carries the implicit-sliding GMRES count.
 // 3: contacts stick again after a slip reversal (session 5); a state saved before describes the other law.
+// 4: the recorder also carries the worst overlap of the run and of the open interval.
 const std::string kMagic = "STRIBECK-CHECKPOINT-4";
 constexpr std::size_t kMaxSize = std::size_t(1) << 34;  // guards against reading garbage as a length
 }  // namespace
