@@ -32,8 +32,9 @@ std::vector<Vec3> Assembler::assembled_friction(const Eigen::VectorXd& velocity)
     const PairResponse& r = responses_[friction_component_][p];
     out[p] = r.tangential_force;
     if (r.tangential_stiffness > 0) {
-      const Vector12 v = gather(p, velocity) + affine_velocity(geometry_[p].d, params_.shear_rate);
-      out[p] += params_.dt * r.tangential_stiffness * (tangential_operator(geometry_[p].n, geometry_[p].ai, geometry_[p].aj) * v);
+      const PairGeometry& g = geometry_[p];
+      const Vector12 v = gather(p, velocity) + affine_velocity(g.d, params_.shear_rate);
+      out[p] += params_.dt * r.tangential_stiffness * (tangential_operator(g.n, g.ai, g.aj) * v);
     }
   }
   return out;
@@ -70,7 +71,6 @@ void Assembler::linearise_consistent(const std::vector<double>& radii, const Eig
                                      double augmentation, bool full, const Eigen::VectorXd* predicted) {
   const double dt = params_.dt;
   augmentation_ = augmentation;
-  const bool coupled = full;
   std::vector<Eigen::Triplet<double>> correction;
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
     const PairGeometry& g = geometry_[p];
@@ -105,7 +105,7 @@ void Assembler::linearise_consistent(const std::vector<double>& radii, const Eig
       // λ' = constant + T (ξ_n + dt S V') + ŝ (c' - c): the spring part in the x^n form of the springs.
       r.tangential_force = f.law.constant + f.law.tangent * histories_[p].spring;
       r.tangential_tangent = f.law.tangent;
-      if (coupled && f.law.branch == FrictionBranch::slip && law.normal_stiffness > 0 && limit.per_normal != 0) {
+      if (full && f.law.branch == FrictionBranch::slip && law.normal_stiffness > 0 && limit.per_normal != 0) {
         // c' - c = (dc/dF_n)(F_n' - F_n) = -(dc/dF_n) dt k'_n (b·V' - rate): the implicit-sliding coupling's form.
         f.coupling = limit.per_normal * dt * law.normal_stiffness;
         r.tangential_per_normal = limit.per_normal * f.law.direction;

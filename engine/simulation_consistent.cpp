@@ -57,8 +57,9 @@ double Simulation::consistent_velocity_scale(const Eigen::VectorXd& velocity) co
 }
 
 // Newton on F(V, λ) = 0, λ eliminated pair by pair so that each iterate factorizes the one SPD matrix (with
-// consistent_jacobian = "full" the rest of the Jacobian is applied by flexible GMRES on that factor). Converged when the last update was a full step below newton_tolerance and the residual
-// at the iterate, as a velocity, is below newton_tolerance too; the iterate itself is kept, with the system
+// consistent_jacobian = "full" the rest of the Jacobian is applied by flexible GMRES on that factor). Converged
+// when the last update was a full step below newton_tolerance and the residual at the iterate, as a velocity, is
+// below newton_tolerance too; the iterate itself is kept, with the system
 // linearised about it, so the stress and the springs use the laws' values there. A step that does not
 // converge (iterations out, a search that finds no decrease, GMRES short of its tolerance) is redone at half
 // the step; after kMaxRetries it stops the run.

@@ -91,7 +91,8 @@ TEST_CASE("two spheres pressed and sheared at 10⁴ times the explicit step: sti
   const double mu = 0.5, N = 10.0;
   const Scene scene0 = pair_scene(mu);
   const double delta = hertz_deformation(scene0, N);
-  const double kn_tangent = 1.5 * scene0.contact->kn / scene0.contact->delta_c * std::sqrt(delta / scene0.contact->delta_c);
+  const double delta_c = scene0.contact->delta_c;
+  const double kn_tangent = 1.5 * scene0.contact->kn / delta_c * std::sqrt(delta / delta_c);
   // Explicit Euler on the normal law with self drag alone: stable below 2 / λ_max(R⁻¹ k b bᵀ) = 1/k.
   const double dt = 1e4 / kn_tangent;
   Scene scene = scene0;
@@ -175,10 +176,6 @@ TEST_CASE("a contact that closes within the consistent step balances the force o
 // on two lubricated spheres with the log-decay law (μ follows the deformation, so dc/dF_n ≠ μ and the
 // non-symmetric coupling is exercised), sticking, sliding, and either side of the transition.
 namespace {
-struct TangentCase {
-  std::string name;
-  double slip_speed;  // sets ξ_trial = dt S v against the elastic range c/k_t
-};
 
 // The Assembler of a two-sphere contact scene after assemble() at dt, shear rate 0; ξ_n = 0.
 struct PairAssembly {
@@ -255,7 +252,8 @@ TEST_CASE("the consistent step's Newton matrix is the derivative of its residual
     FrictionBranch branch;
     double sign;  // 0: central differences; ±1: one-sided, along +δ or -δ (into the branch)
   };
-  for (const Case& k : {Case{"stick", 0.3 * edge, FrictionBranch::stick, 0}, Case{"slip", 5 * edge, FrictionBranch::slip, 0},
+  for (const Case& k : {Case{"stick", 0.3 * edge, FrictionBranch::stick, 0},
+                        Case{"slip", 5 * edge, FrictionBranch::slip, 0},
                         Case{"edge, stick side", lo, FrictionBranch::stick, -1},
                         Case{"edge, slip side", hi, FrictionBranch::slip, +1}}) {
     const Eigen::VectorXd v = motion(k.speed);
@@ -302,13 +300,14 @@ TEST_CASE("the consistent step's Newton matrix is the derivative of its residual
 // The linearised friction law is Newton's step on G(λ, ξ) = λ - Π_c((1 - ρ/k_t)λ + ρξ) = 0 for a fixed trial
 // spring: sticking it lands on k_t ξ at once, whatever λ; sliding, from a friction force of the right size turned
 // by θ off the solution, within O(θ²) (semi-smooth Newton on one contact), whatever ρ.
-TEST_CASE("the augmented return mapping: its linearisation is Newton's step on the friction law", "[contact][consistent]") {
+TEST_CASE("the augmented return mapping: its linearisation is Newton's step on the friction law",
+          "[contact][consistent]") {
   const Vec3 n(1, 0, 0), along(0, 0.6, 0.8), across(0, 0.8, -0.6);
   const double kt = 2e6, c = 5.0;
   for (double rho : {2e6, 1e4, 10.0}) {
     const Vec3 xi_stick = 0.5 * c / kt * along;
     const AugmentedReturn stick = augmented_return(3.0 * c * across, xi_stick, n, c, kt, rho);
-    // From far off (|λ| = 3c), the stick decision needs z = (1 - ρ/k_t) λ + ρ ξ inside the disc: only for ρ = k_t.
+    // From far off (|λ| = 3c) z = (1 - ρ/k_t) λ + ρ ξ is inside the disc, a stick decision, only for ρ = k_t.
     if (rho == kt) {
       CHECK(stick.branch == FrictionBranch::stick);
       CHECK((stick.constant + stick.tangent * xi_stick - kt * xi_stick).norm() <= 1e-12 * c);
@@ -325,7 +324,8 @@ TEST_CASE("the augmented return mapping: its linearisation is Newton's step on t
         const AugmentedReturn lin = augmented_return(lambda, xi, n, c, kt, rho);
         REQUIRE(lin.branch == FrictionBranch::slip);
         const Vec3 next = lin.constant + lin.tangent * xi;
-        INFO("ρ " << rho << ", |k_t ξ|/c " << size << ", θ " << theta << ": after one step " << (next - solution).norm() / c);
+        INFO("ρ " << rho << ", |k_t ξ|/c " << size << ", θ " << theta << ": after one step "
+                  << (next - solution).norm() / c);
         CHECK((next - solution).norm() <= theta * theta * c);
       }
     }
