@@ -48,7 +48,8 @@ struct PairResponse {
   // normal force, F_t - dt k'_n (b·V) μŝ, a non-symmetric coupling the assembler keeps outside the SPD matrix.
   Vec3 tangential_per_normal{0, 0, 0};
   // The consistent step's tangent dF_t/dξ_t of the return mapping (symmetric PSD, in the tangent plane at x^n),
-  // treated implicitly like tangential_stiffness: F_t - dt T S (V + V_aff) (docs/model.md §5.12). Zero otherwise.
+  // treated implicitly like tangential_stiffness: the force on i is F_t + T dt S (V + V_aff), T this tangent
+  // (docs/model.md §5.12). Zero otherwise.
   Mat3 tangential_tangent = Mat3::Zero();
   // -dF/dh of a law that stays explicit because it is negative (van der Waals softens on approach, docs/model.md
   // §5.2). Only the consistent step's full Newton matrix uses it, outside the SPD matrix (docs/model.md §5.12).
