@@ -1,16 +1,16 @@
 #!/usr/bin/python3
 """Flow curve of a scan: η_r against the shear rate on log-log axes, total and contributions, with error bars.
 
-    tools/plot_flow_curve.py SCAN_CSV PNG [--x KEY]
+    tools/plot_flow_curve.py SCAN PNG [--x KEY]
 
-SCAN_CSV is the scan.csv that `stribeck scan` writes. Its varied keys are the columns between "point" and
+SCAN is the scan.csv that `stribeck scan` writes, or the scan's output directory. Its varied keys are the columns between "point" and
 "status"; KEY (default flow.shear_rate) is the abscissa and every other varied key splits the points into one
 line per value (one colour each). Only completed points are drawn; non-positive values, which a log axis cannot
 show (a contact contribution of 0 below the thickening), are left out.
 """
 import argparse
-import csv
 import itertools
+import os
 import sys
 
 import matplotlib
@@ -18,6 +18,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from flow_curve_table import read_scan  # noqa: E402
 
 CONTRIBUTIONS = [  # column stem, legend, line style, marker
     ("eta_r/total", "total", "-", "o"),
@@ -34,17 +37,6 @@ def number(text):
         return float("nan")
 
 
-def read_scan(path):
-    with open(path, newline="") as f:
-        reader = csv.DictReader(f)
-        columns = reader.fieldnames or []
-        rows = list(reader)
-    if "point" not in columns or "status" not in columns:
-        sys.exit(f"{path}: not a scan table (no point and status columns)")
-    varied = columns[columns.index("point") + 1:columns.index("status")]
-    return varied, rows
-
-
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("scan_csv")
@@ -52,7 +44,7 @@ def main():
     parser.add_argument("--x", default="flow.shear_rate", help="varied key on the abscissa")
     args = parser.parse_args()
 
-    varied, rows = read_scan(args.scan_csv)
+    _, varied, rows = read_scan(args.scan_csv)
     if args.x not in varied:
         sys.exit(f"{args.scan_csv}: {args.x} is not a varied key; varied: {', '.join(varied) or 'none'}")
     done = [r for r in rows if r["status"] == "completed"]
