@@ -68,11 +68,16 @@ if(STRIBECK_PETSC)
   target_link_libraries(stribeck_solver PUBLIC PkgConfig::PETSC MPI::MPI_C)
 endif()
 stribeck_layer(engine stribeck_assembly stribeck_solver)
-stribeck_layer(io stribeck_geometry PkgConfig::HDF5 toml11::toml11 nlohmann_json::nlohmann_json)
+# io reads the registered interactions' sections (physics/interaction_registry.hpp), so it sits above physics.
+stribeck_layer(io stribeck_physics PkgConfig::HDF5 toml11::toml11 nlohmann_json::nlohmann_json)
 stribeck_layer(run stribeck_engine stribeck_io)
 # What the executable, the tests and the benchmarks link: every layer.
 add_library(stribeck_all INTERFACE)
 target_link_libraries(stribeck_all INTERFACE stribeck_run)
+# Interactions register themselves from their own source files (physics/interaction_registry.hpp), which nothing
+# else references: link the physics library whole, or the linker would drop those registrations.
+target_link_options(stribeck_all INTERFACE "LINKER:--whole-archive" "$<TARGET_FILE:stribeck_physics>"
+                    "LINKER:--no-whole-archive")
 
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
 add_executable(stribeck ${APP_SOURCES})
@@ -124,9 +129,11 @@ if(STRIBECK_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "STRIBECK_FUZZ needs clang++ for libFuzzer: configure with CXX=clang++")
   endif()
+  # The physics sources too: the interaction sections are their registrations.
+  file(GLOB FUZZ_PHYSICS_SOURCES CONFIGURE_DEPENDS physics/*.cpp)
   add_executable(stribeck_fuzz_scene_reader tests/fuzz/fuzz_scene_reader.cpp io/scene_reader.cpp io/toml_text.cpp
                  io/toml_numbers.cpp io/user_path.cpp io/configuration_file.cpp io/configuration_checks.cpp
-                 core/binary_archive.cpp geometry/lees_edwards_box.cpp)
+                 core/binary_archive.cpp geometry/lees_edwards_box.cpp ${FUZZ_PHYSICS_SOURCES})
   target_include_directories(stribeck_fuzz_scene_reader PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(stribeck_fuzz_scene_reader PRIVATE Eigen3::Eigen ZLIB::ZLIB)
   target_compile_options(stribeck_fuzz_scene_reader PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -83,7 +83,10 @@ void Assembler::assemble(const AssemblyParameters& params, const std::vector<dou
     const PairGeometry& g = geometry_[p];
     const PairKinematics before = pair_kinematics(g, gather(p, previous) + affine_velocity(g.d, params.shear_rate));
     ContactHistory& hist = any_history_ ? histories_[p] : scratch;
-    for (std::size_t c = 0; c < components_.size(); ++c) responses_[c][p] = components_[c]->evaluate(g, before, params.dt, hist);
+    for (std::size_t c = 0; c < components_.size(); ++c) {
+      responses_[c][p] = components_[c]->evaluate(g, before, params.dt, hist);
+      if (!params.implicit_sliding) responses_[c][p].tangential_per_normal.setZero();
+    }
     law_direction_[p] = g.n;
   }
   if (any_history_) start_histories_ = histories_;

@@ -17,6 +17,9 @@ struct AssemblyParameters {
   double shear_rate = 0;
   double dt = 0;
   bool implicit = true;  // false: the explicit scheme, K left out of matrix and right-hand side
+  // A sliding contact's Coulomb force follows the implicit normal force (time.sliding = "implicit"); otherwise
+  // the components' dF_t/dF_n is dropped and μF_n stays at x^n.
+  bool implicit_sliding = false;
 };
 
 class Assembler {
@@ -87,7 +90,7 @@ class Assembler {
 
   const SymmetricCsc& matrix() const { return pattern_.matrix(); }
   // The non-symmetric rest of the system: dt k'_n (T μŝ) bᵀ for every sliding contact whose Coulomb force
-  // follows the implicit normal force (contact.sliding = "implicit"). The full system is matrix() + coupling();
+  // follows the implicit normal force (time.sliding = "implicit"). The full system is matrix() + coupling();
   // without implicit sliding it has no entries.
   using CouplingMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
   const CouplingMatrix& coupling() const { return coupling_; }

@@ -20,7 +20,7 @@ double Assembler::slip_mobility(std::size_t p) const {
 }
 
 // ρ: the friction force per slip that the two spheres' drag alone would answer with within the step, times
-// contact.augmentation, at most k_t (docs/model.md §5.12). It shapes Newton's path, not the solution.
+// time.augmentation, at most k_t (docs/model.md §5.12). It shapes Newton's path, not the solution.
 double Assembler::augmented_stiffness(std::size_t p, double kt) const {
   return std::min(kt, augmentation_ / (params_.dt * slip_mobility(p)));
 }

@@ -41,8 +41,8 @@ Row measure(int n, int steps, const Knobs& knobs) {
   scene.solver.ordering = knobs.ordering;
   scene.neighbour.skin = knobs.skin;
   scene.solver.reuse_factor_iterations = knobs.reuse;
-  scene.lubrication = LubricationSection{};
-  scene.repulsion = ExponentialRepulsionSection{};
+  scene.interactions.set("lubrication", LubricationParameters{});
+  scene.interactions.set("repulsion", ExponentialRepulsionParameters{});
   scene.flow.shear_rate = 0.1;
   ConfigurationRequest r;
   r.count = n;

@@ -3,8 +3,9 @@
 // Units (docs/model.md §1): lengths in the small radius a, forces in F_r, time in 1/γ0, so γ̂ = shear_rate.
 #pragma once
 
+#include <any>
 #include <array>
-#include <optional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -36,47 +37,10 @@ struct FlowSection {
 
 enum class Scheme { implicit, explicit_ };
 
-struct TimeSection {
-  Scheme scheme = Scheme::implicit;
-  double max_displacement = 1e-3;  // largest |V'| dt per step, in a (docs/model.md §5.8)
-  double dt = 0.0;                 // fixed step; 0 = adaptive from max_displacement
-  // Redo a failed step (Newton out of iterations, linear solve failed, a particle past the divergence limit)
-  // from its start at half the step, at most Simulation::kMaxRetries times.
-  bool retry_failed_steps = false;
-  long max_steps = 100000000;      // safety net against a run that never reaches its strain
-  // The explicit scheme stops at a step past its stability limit dt k/ζ ≤ 1 (docs/model.md §5.9) unless this
-  // is set: for comparisons with explicit codes that run past it knowingly.
-  bool explicit_past_limit = false;
-};
-
-struct LubricationSection {
-  double regularization = 1e-3;  // δ in c = 1/(ξ+δ)
-  double cutoff = 0.5;           // ξ_max
-};
-
-// One exponential law F0 exp(-(h-h0)/ℓ) used as DLVO ([repulsion]) and non-DLVO ([nondlvo]).
-struct ExponentialRepulsionSection {
-  double force = 1.0;       // F0
-  double length = 0.04;     // ℓ
-  double onset = 0.02;      // h0: F = F0 for h <= h0
-  double range = 0.42;      // h_end: F = 0 beyond
-  bool derjaguin = false;   // multiply by 2 a_i a_j / (a_i + a_j)
-};
-
-struct VanDerWaalsSection {
-  double strength = 1e-3;  // F_A
-  double epsilon = 0.01;   // ε in a²
-  double offset = 0.01;    // h_r in (h - h_r)²
-  double range = 0.42;     // cut-off gap
-};
-
-enum class NormalLaw { hertz, linear };
-enum class FrictionLaw { none, constant, log_decay, brizmer, exponential };
-
 enum class SlidingScheme { explicit_normal_force, implicit_normal_force };
 // Where a Newton re-linearisation evaluates the normal laws. "linear": the gap h + dt n·Δu along n at x^n
-// (the linearisation about x^n of docs/model.md §5.1, iterated). "exact": the separation |d + dt Δu| the iterate gives at the
-// end of the step, along its direction there (backward Euler in the separations; docs/model.md §5.6).
+// (the linearisation about x^n of docs/model.md §5.1, iterated). "exact": the separation |d + dt Δu| the iterate
+// gives at the end of the step, along its direction there (backward Euler in the separations; docs/model.md §5.6).
 enum class NewtonGeometry { linear, exact };
 enum class NewtonDamping { halving, line_search };
 // "linearised": the step of docs/model.md §5.1-§5.7 (stick/slip after the solve). "consistent": one nonlinear
@@ -88,18 +52,18 @@ enum class ContactStep { linearised, consistent };
 // limit lagged at the iterate (docs/model.md §5.12).
 enum class ConsistentJacobian { full, spd };
 
-struct ContactSection {
-  NormalLaw normal = NormalLaw::hertz;
-  double kn = 1000.0;             // Hertz prefactor k_n, or linear stiffness k_n' for normal = "linear"
-  double asperity_height = 0.01;  // h_r
-  double delta_c = 0.0005;        // δ_c (default 0.05 h_r)
-  double kt = 0.0;                // tangential stiffness; 0 = k_n / δ_c
-  FrictionLaw friction = FrictionLaw::log_decay;
-  double mu = 1.0;                // for friction = "constant"
-  double mu_min = 0.0;
-  double mu_max = 1.0;
-  double log_a = 1.0 / 3.0;
-  double log_b = -0.2;
+// How a step is taken: the scheme, its length, and the contact step's nonlinear iteration (docs/model.md §5).
+struct TimeSection {
+  Scheme scheme = Scheme::implicit;
+  double max_displacement = 1e-3;  // largest |V'| dt per step, in a (docs/model.md §5.8)
+  double dt = 0.0;                 // fixed step; 0 = adaptive from max_displacement
+  // Redo a failed step (Newton out of iterations, linear solve failed, a particle past the divergence limit)
+  // from its start at half the step, at most Simulation::kMaxRetries times.
+  bool retry_failed_steps = false;
+  long max_steps = 100000000;      // safety net against a run that never reaches its strain
+  // The explicit scheme stops at a step past its stability limit dt k/ζ ≤ 1 (docs/model.md §5.9) unless this
+  // is set: for comparisons with explicit codes that run past it knowingly.
+  bool explicit_past_limit = false;
   // "implicit": a sliding contact's Coulomb force μF_n follows the implicit normal force within the step
   // (a non-symmetric coupling, solved by GMRES on the factor of the SPD matrix); "explicit": μF_n at x^n.
   SlidingScheme sliding = SlidingScheme::explicit_normal_force;
@@ -110,9 +74,37 @@ struct ContactSection {
   // Globalisation of exact-geometry Newton: "line_search" finds the minimum of the step's potential along each
   // Newton direction; "halving" goes half way when an update grew (Simulation::newton).
   NewtonDamping newton_damping = NewtonDamping::line_search;
-  ContactStep step = ContactStep::linearised;
+  ContactStep contact_step = ContactStep::linearised;
   double augmentation = 1.0;  // consistent step: ρ in units of the pair's drag per step, 1/(dt w_c)
   ConsistentJacobian consistent_jacobian = ConsistentJacobian::full;
+};
+
+// The interaction sections a scene names, each held as its physics component's own parameter struct
+// (physics/interaction_registry.hpp registers the section names, schemas and structs; docs/extending.md).
+// A section absent here is off: nothing of it is evaluated, assembled or allocated.
+class InteractionSections {
+ public:
+  bool has(const std::string& name) const { return sections_.count(name) != 0; }
+  // The parameters of section `name` as struct P; nullptr when the section is off.
+  template <class P>
+  const P* find(const std::string& name) const {
+    auto it = sections_.find(name);
+    return it == sections_.end() ? nullptr : &std::any_cast<const P&>(it->second);
+  }
+  template <class P>
+  P* find(const std::string& name) {
+    auto it = sections_.find(name);
+    return it == sections_.end() ? nullptr : &std::any_cast<P&>(it->second);
+  }
+  const std::any* find_any(const std::string& name) const {
+    auto it = sections_.find(name);
+    return it == sections_.end() ? nullptr : &it->second;
+  }
+  void set(const std::string& name, std::any parameters) { sections_[name] = std::move(parameters); }
+  void erase(const std::string& name) { sections_.erase(name); }
+
+ private:
+  std::map<std::string, std::any> sections_;
 };
 
 enum class SolverBackend { cholmod, petsc };
@@ -164,12 +156,7 @@ struct Scene {
   SolverSection solver;
   OutputSection output;
   StressSection stress;
-  // Interactions: present only when the scene names them.
-  std::optional<LubricationSection> lubrication;
-  std::optional<ExponentialRepulsionSection> repulsion;
-  std::optional<ExponentialRepulsionSection> nondlvo;
-  std::optional<VanDerWaalsSection> vdw;
-  std::optional<ContactSection> contact;
+  InteractionSections interactions;  // present only when the scene names them
   std::string resolved_toml;  // the fully resolved scene, as stored with the results
 };
 

@@ -42,9 +42,9 @@ Simulation::Simulation(const Scene& scene, const Configuration& configuration)
   if (consistent()) {
     // The consistent step is backward Euler at a given rate (docs/model.md §5.12).
     if (scene.time.scheme != Scheme::implicit)
-      throw std::invalid_argument("contact.step = \"consistent\" needs time.scheme = \"implicit\"");
+      throw std::invalid_argument("time.contact_step = \"consistent\" needs time.scheme = \"implicit\"");
     if (scene.flow.control == FlowControl::stress)
-      throw std::invalid_argument("contact.step = \"consistent\" does not support flow.control = \"stress\"");
+      throw std::invalid_argument("time.contact_step = \"consistent\" does not support flow.control = \"stress\"");
   }
 }
 
@@ -176,13 +176,13 @@ void Simulation::solve_stress_controlled(StepReport& report) {
 // solution kept is always a solve about the last linearisation point, so forces and velocities stay
 // consistent. The linear geometry is left undamped, as every earlier result was computed.
 bool Simulation::newton(StepReport& report, const Eigen::VectorXd* external) {
-  if (!scene_.contact || scene_.time.scheme != Scheme::implicit) return false;
-  const bool exact = scene_.contact->newton_geometry == NewtonGeometry::exact;
-  const bool search = exact && scene_.contact->newton_damping == NewtonDamping::line_search;
+  if (!contact_section(scene_) || scene_.time.scheme != Scheme::implicit) return false;
+  const bool exact = scene_.time.newton_geometry == NewtonGeometry::exact;
+  const bool search = exact && scene_.time.newton_damping == NewtonDamping::line_search;
   report.newton_unconverged = false;
   Eigen::VectorXd iterate = velocity_;
   double last_change = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < scene_.contact->newton_iterations; ++k) {
+  for (int k = 0; k < scene_.time.newton_iterations; ++k) {
     auto t0 = Clock::now();
     assembler_->relinearise(a_, iterate, external, exact);
     seconds_.assembly += seconds_since(t0);
@@ -191,7 +191,7 @@ bool Simulation::newton(StepReport& report, const Eigen::VectorXd* external) {
     if (shorten_step(report)) return true;
     const double change = (velocity_ - iterate).cwiseAbs().maxCoeff();
     report.newton_unconverged =
-        change > scene_.contact->newton_tolerance * std::max(velocity_.cwiseAbs().maxCoeff(), shear_rate_);
+        change > scene_.time.newton_tolerance * std::max(velocity_.cwiseAbs().maxCoeff(), shear_rate_);
     if (!report.newton_unconverged) break;
     if (search && line_search_applies())
       iterate += newton_step_length(iterate, report) * (velocity_ - iterate);
@@ -318,6 +318,7 @@ StepReport Simulation::step() {
   params.shear_rate = shear_rate_;
   params.dt = report.dt;
   params.implicit = scene_.time.scheme == Scheme::implicit;
+  params.implicit_sliding = scene_.time.sliding == SlidingScheme::implicit_normal_force;
   const Eigen::VectorXd* external = external_.size() ? &external_ : nullptr;
   assembler_->assemble(params, a_, velocity_, external);
   seconds_.assembly += seconds_since(t0);
@@ -347,7 +348,7 @@ StepReport Simulation::step() {
       continue;
     }
     bool accepted = solve_checked();
-    for (int pass = 0; accepted && changed > 0 && scene_.contact && pass < scene_.contact->fixed_point_passes;
+    for (int pass = 0; accepted && changed > 0 && contact_section(scene_) && pass < scene_.time.fixed_point_passes;
          ++pass) {
       // Redo the step from x^n with the stick/slip states the last solve found (docs/model.md §5.5).
       t0 = Clock::now();

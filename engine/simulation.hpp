@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "assembly/assembler.hpp"
+#include "engine/interactions.hpp"
 #include "engine/stress.hpp"
 #include "geometry/configuration_generator.hpp"
 #include "geometry/neighbour_list.hpp"
@@ -34,7 +35,7 @@ struct StepReport {
   int fixed_point_passes = 0;
   int retries = 0;  // step redone at a smaller dt (adaptive step control, time.retry_failed_steps)
   int newton_iterations = 0;
-  bool newton_unconverged = false;  // the iterations ran out before contact.newton_tolerance was met
+  bool newton_unconverged = false;  // the iterations ran out before time.newton_tolerance was met
   int line_search_evaluations = 0;  // exact residuals evaluated by the Newton line search
   int factorizations = 0;  // over every solve of the step (passes, Newton, retries)
   SolveStats solve;
@@ -45,7 +46,7 @@ struct StepReport {
   // the last step. Resolved overdamped motion changes little within a step (≈ 1); a step past what its
   // linearised contacts resolve alternates between two motions and drives it negative. 1 on the first step.
   double velocity_correlation = 1;
-  // contact.step = "consistent" (docs/model.md §5.12): the convergence measure of every Newton iterate, the last
+  // time.contact_step = "consistent" (docs/model.md §5.12): the convergence measure of every Newton iterate, the last
   // being that of the step kept (the full residual as a velocity, relative to the velocity scale).
   std::vector<double> newton_residuals;
 };
@@ -67,7 +68,7 @@ class Simulation {
   // GMRES iterations allowed for one implicit-sliding system before the step is declared divergent.
   static constexpr int kMaxGmresIterations = 300;
   static constexpr int kGmresRestart = 100;
-  // Newton iterations of the consistent step when contact.newton_iterations is 0.
+  // Newton iterations of the consistent step when time.newton_iterations is 0.
   static constexpr int kConsistentIterations = 40;
 
   const LeesEdwardsBox& box() const { return box_; }
@@ -122,7 +123,7 @@ class Simulation {
   // True when an iterate called for a shorter step (shorten_step): the step is redone.
   bool newton(StepReport& report, const Eigen::VectorXd* external);
   bool line_search_applies() const;
-  // contact.newton_damping = "line_search": the fraction of the Newton update V - iterate to go.
+  // time.newton_damping = "line_search": the fraction of the Newton update V - iterate to go.
   double newton_step_length(const Eigen::VectorXd& iterate, StepReport& report);
   // Adaptive step control after a solve: true (report.dt shortened, histories back at the start of the step)
   // when the solved motion exceeds the step the last velocities allowed.
@@ -130,10 +131,10 @@ class Simulation {
   // Both retries: report.dt set, the retry counted, the contact histories back at the start of the step.
   void redo_step_at(StepReport& report, double dt);
   void solve_stress_controlled(StepReport& report);
-  // contact.step = "consistent" (docs/model.md §5.12; engine/simulation_consistent.cpp): the whole step by
+  // time.contact_step = "consistent" (docs/model.md §5.12; engine/simulation_consistent.cpp): the whole step by
   // semi-smooth Newton. True when it converged and was kept; false when it is to be redone at report.dt.
   bool consistent_step(StepReport& report, const Eigen::VectorXd* external);
-  bool consistent() const { return scene_.contact && scene_.contact->step == ContactStep::consistent; }
+  bool consistent() const { return contact_section(scene_) && scene_.time.contact_step == ContactStep::consistent; }
   // The velocity scale of the convergence measure: max(|V'|, γ̂, the largest external load over its drag).
   double consistent_velocity_scale(const Eigen::VectorXd& velocity) const;
   void move(double dt);

@@ -1,4 +1,4 @@
-// contact.step = "consistent": the whole backward-Euler step, normal laws at the end-of-step separation and
+// time.contact_step = "consistent": the whole backward-Euler step, normal laws at the end-of-step separation and
 // friction by the augmented return mapping with the Coulomb limit of the same step, solved by semi-smooth
 // Newton with an Armijo search on a merit function (docs/model.md §5.12).
 #include <algorithm>
@@ -64,10 +64,10 @@ double Simulation::consistent_velocity_scale(const Eigen::VectorXd& velocity) co
 // converge (iterations out, a search that finds no decrease, GMRES short of its tolerance) is redone at half
 // the step; after kMaxRetries it stops the run.
 bool Simulation::consistent_step(StepReport& report, const Eigen::VectorXd* external) {
-  const ContactSection& contact = *scene_.contact;
-  const int max_iterations = contact.newton_iterations > 0 ? contact.newton_iterations : kConsistentIterations;
-  const double tolerance = contact.newton_tolerance;
-  const bool full = contact.consistent_jacobian == ConsistentJacobian::full;
+  const TimeSection& settings = scene_.time;
+  const int max_iterations = settings.newton_iterations > 0 ? settings.newton_iterations : kConsistentIterations;
+  const double tolerance = settings.newton_tolerance;
+  const bool full = settings.consistent_jacobian == ConsistentJacobian::full;
   // The predictor: the linearised step about x^n as assemble() built it (docs/model.md §5.1-§5.4), from the last
   // step's velocity.
   solve_into(report);
@@ -82,7 +82,7 @@ bool Simulation::consistent_step(StepReport& report, const Eigen::VectorXd* exte
   std::string failure;
   for (int iteration = 0;; ++iteration) {
     auto t0 = Clock::now();
-    assembler_->linearise_consistent(a_, V, lambda, external, contact.augmentation, full);
+    assembler_->linearise_consistent(a_, V, lambda, external, settings.augmentation, full);
     const Assembler::ConsistentResidual residual = assembler_->consistent_residual(V, lambda);
     const std::vector<double> diagonal = assembler_->matrix().diagonal();
     const Measured here = measure(*assembler_, residual, diagonal);
@@ -117,7 +117,7 @@ bool Simulation::consistent_step(StepReport& report, const Eigen::VectorXd* exte
       const Eigen::VectorXd predicted = V + dV;
       t0 = Clock::now();
       const bool secants = assembler_->stiff_secants(V, predicted) > 0;
-      if (secants) assembler_->linearise_consistent(a_, V, lambda, external, contact.augmentation, full, &predicted);
+      if (secants) assembler_->linearise_consistent(a_, V, lambda, external, settings.augmentation, full, &predicted);
       seconds_.assembly += seconds_since(t0);
       if (secants) newton_direction();
     }

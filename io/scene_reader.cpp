@@ -8,6 +8,8 @@
 #include <toml.hpp>
 
 #include "core/binary_archive.hpp"
+#include "core/section_schema.hpp"
+#include "physics/interaction_registry.hpp"
 #include "io/configuration_file.hpp"
 #include "io/toml_numbers.hpp"
 #include "io/user_path.hpp"
@@ -120,26 +122,15 @@ struct Context {
 // ------------------------------------------------------------------------------------------------
 // Accepted ranges.
 
-struct Range {
-  double lo = -kInf, hi = kInf;
-  bool lo_open = false, hi_open = false;
+using Range = ValueRange;
 
-  bool contains(double x) const {
-    return (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi);
-  }
-  // "> 0", ">= 0 and < 1", or "" for any finite value.
-  std::string text() const {
-    std::vector<std::string> parts;
-    if (lo > -kInf) parts.push_back((lo_open ? "> " : ">= ") + shortest(lo));
-    if (hi < kInf) parts.push_back((hi_open ? "< " : "<= ") + shortest(hi));
-    return join(parts, " and ");
-  }
-};
-
-Range any_real() { return {}; }
-Range above(double lo) { return {lo, kInf, true, false}; }
-Range at_least(double lo) { return {lo, kInf, false, false}; }
-Range between(double lo, bool lo_open, double hi, bool hi_open) { return {lo, hi, lo_open, hi_open}; }
+// "> 0", ">= 0 and < 1", or "" for any finite value.
+std::string range_text(const Range& r) {
+  std::vector<std::string> parts;
+  if (r.lo > -kInf) parts.push_back((r.lo_open ? "> " : ">= ") + shortest(r.lo));
+  if (r.hi < kInf) parts.push_back((r.hi_open ? "< " : "<= ") + shortest(r.hi));
+  return join(parts, " and ");
+}
 
 std::string with(const std::string& head, const std::string& tail) {
   return tail.empty() ? head : head + " " + tail;
@@ -171,8 +162,8 @@ Field<S> real(std::string key, double S::*member, Range range) {
   f.key = key;
   f.read = [key, member, range](const Value& v, S& s, const Context& c) {
     double x = 0;
-    if (!to_real(v, x)) c.fail(key, show(v), with("must be a finite float", range.text()));
-    if (!range.contains(x)) c.fail(key, show(v), "must be " + range.text());
+    if (!to_real(v, x)) c.fail(key, show(v), with("must be a finite float", range_text(range)));
+    if (!range.contains(x)) c.fail(key, show(v), "must be " + range_text(range));
     s.*member = x;
   };
   f.write = [member](const S& s) { return toml_float(s.*member); };
@@ -269,7 +260,7 @@ template <class S>
 Field<S> reals(std::string key, std::vector<double> S::*member, Range each) {
   Field<S> f;
   f.key = key;
-  const std::string rule = with("must be a non-empty array of finite floats", each.text());
+  const std::string rule = with("must be a non-empty array of finite floats", range_text(each));
   f.read = [key, member, each, rule](const Value& v, S& s, const Context& c) {
     if (!v.is_array() || v.as_array().empty()) c.fail(key, show(v), rule);
     std::vector<double> xs;
@@ -388,26 +379,108 @@ Section always(Schema<S> schema_value, S Scene::*member) {
   return section;
 }
 
-template <class S>
-Section interaction(Schema<S> schema_value, std::optional<S> Scene::*member) {
-  Section section = make_section(schema_value, true);
-  auto schema = std::make_shared<const Schema<S>>(std::move(schema_value));
-  section.read = [schema, member, keys = section.keys](const Table* t, Scene& scene, Context& c) {
-    (scene.*member).reset();
+// A registered interaction's section (physics/interaction_registry.hpp): the same checks, messages and resolved
+// text as the sections above, driven by its ParameterKey list.
+class ContextCheck final : public SectionCheck {
+ public:
+  explicit ContextCheck(const Context& c) : c_(c) {}
+  bool given(const std::string& key) const override { return c_.has(key); }
+  [[noreturn]] void fail(const std::string& key, const std::string& value, const std::string& rule) const override {
+    c_.fail(key, value, rule);
+  }
+  [[noreturn]] void fail(const std::string& message) const override { c_.fail(message); }
+  std::string number(double x) const override { return shortest(x); }
+  std::string value_text(double x) const override { return toml_float(x); }
+
+ private:
+  const Context& c_;
+};
+
+void read_key(const ParameterKey& k, const Value& v, std::any& p, const Context& c) {
+  switch (k.kind) {
+    case ParameterKind::real: {
+      double x = 0;
+      if (!to_real(v, x)) c.fail(k.key, show(v), with("must be a finite float", range_text(k.range)));
+      if (!k.range.contains(x)) c.fail(k.key, show(v), "must be " + range_text(k.range));
+      k.store(p, x);
+      return;
+    }
+    case ParameterKind::integer: {
+      const long long lo = static_cast<long long>(k.range.lo);
+      if (!v.is_integer()) c.fail(k.key, show(v), "must be an integer >= " + std::to_string(lo));
+      if (v.as_integer() < lo) c.fail(k.key, show(v), "must be >= " + std::to_string(lo));
+      k.store(p, static_cast<long long>(v.as_integer()));
+      return;
+    }
+    case ParameterKind::flag:
+      if (!v.is_boolean()) c.fail(k.key, show(v), "must be true or false");
+      k.store(p, v.as_boolean());
+      return;
+    case ParameterKind::choice: {
+      if (v.is_string() && std::find(k.choices.begin(), k.choices.end(), v.as_string().str) != k.choices.end()) {
+        k.store(p, v.as_string().str);
+        return;
+      }
+      std::vector<std::string> quoted;
+      for (const auto& name : k.choices) quoted.push_back(toml_quote(name));
+      c.fail(k.key, show(v), "must be one of " + join(quoted, ", "));
+    }
+  }
+}
+
+std::string write_key(const ParameterKey& k, const std::any& p) {
+  const ParameterValue v = k.load(p);
+  if (const double* x = std::get_if<double>(&v)) return toml_float(*x);
+  if (const long long* n = std::get_if<long long>(&v)) return std::to_string(*n);
+  if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
+  return toml_quote(std::get<std::string>(v));
+}
+
+Section registered_interaction(const InteractionEntry& entry) {
+  Section section;
+  const SectionSchema* schema = &entry.section;  // the registry lives as long as the program
+  section.name = schema->name;
+  section.interaction = true;
+  for (const auto& k : schema->keys) {
+    section.keys.push_back(k.key);
+    if (k.kind == ParameterKind::choice) section.text_keys.push_back(k.key);
+  }
+  section.keys.push_back("enabled");
+  section.read = [schema, keys = section.keys](const Table* t, Scene& scene, Context& c) {
+    scene.interactions.erase(schema->name);
     if (!t) return;
+    c.section = schema->name;
+    c.given = t;
     bool enabled = true;
     if (auto it = t->find("enabled"); it != t->end()) {
-      c.section = schema->name;
-      c.given = t;
       if (!it->second.is_boolean()) c.fail("enabled", show(it->second), "must be true or false");
       enabled = it->second.as_boolean();
     }
+    std::vector<std::string> unknown;
+    for (const auto& kv : *t)
+      if (std::find(keys.begin(), keys.end(), kv.first) == keys.end()) unknown.push_back(kv.first);
+    if (!unknown.empty()) {
+      const std::string key = *std::min_element(unknown.begin(), unknown.end());
+      const std::string where = c.from_override(key) ? c.origin(key) : "";
+      c.fail("unknown key " + schema->name + "." + key + where + "; allowed keys of [" + schema->name +
+             "]: " + join(keys, ", "));
+    }
     // Validated even when switched off: a typo should not wait until the day it is switched on.
-    S s = read_fields(*schema, keys, t, c);
-    if (enabled) scene.*member = std::move(s);
+    std::any p = schema->defaults;
+    for (const auto& k : schema->keys)
+      if (auto it = t->find(k.key); it != t->end()) {
+        reject_misfit(k.key, it->second, c);
+        read_key(k, it->second, p, c);
+      }
+    schema->finish(p, ContextCheck(c));
+    if (enabled) scene.interactions.set(schema->name, std::move(p));
   };
-  section.write = [schema, member](const Scene& scene, std::ostream& out) {
-    if (scene.*member) write_fields(*schema, *(scene.*member), out);
+  section.write = [schema](const Scene& scene, std::ostream& out) {
+    const std::any* p = scene.interactions.find_any(schema->name);
+    if (!p) return;
+    out << "[" << schema->name << "]\n";
+    for (const auto& k : schema->keys) out << k.key << " = " << write_key(k, *p) << "\n";
+    out << "\n";
   };
   return section;
 }
@@ -586,125 +659,20 @@ Schema<TimeSection> time_schema() {
       flag("retry_failed_steps", &T::retry_failed_steps),
       flag("explicit_past_limit", &T::explicit_past_limit),
       integer("max_steps", &T::max_steps, 1),
-  };
-  return s;
-}
-
-Schema<LubricationSection> lubrication_schema() {
-  using L = LubricationSection;
-  Schema<L> s;
-  s.name = "lubrication";
-  s.fields = {
-      real("regularization", &L::regularization, between(0, true, 1, true)),
-      real("cutoff", &L::cutoff, between(0, true, 2, false)),
-  };
-  return s;
-}
-
-// DLVO and non-DLVO share the law and differ in defaults; DLVO's range follows its length unless given.
-Schema<ExponentialRepulsionSection> exponential_schema(std::string name, ExponentialRepulsionSection defaults,
-                                                       bool range_from_length) {
-  using E = ExponentialRepulsionSection;
-  Schema<E> s;
-  s.name = name;
-  s.defaults = defaults;
-  s.fields = {
-      real("force", &E::force, at_least(0)),
-      real("length", &E::length, above(0)),
-      real("onset", &E::onset, at_least(0)),
-      real("range", &E::range, above(0)),
-      flag("derjaguin", &E::derjaguin),
-  };
-  s.finish = [name, range_from_length](E& e, const Context& c) {
-    if (range_from_length && !c.has("range")) {
-      e.range = e.onset + 10.0 * e.length;
-      // The range was not given: a length too small to change the onset, or so large that the sum
-      // overflows, is the key to blame, not the range derived from it.
-      if (!(e.range > e.onset) || !std::isfinite(e.range))
-        c.fail("length", toml_float(e.length),
-               "the range it implies, " + name + ".range = onset + 10 * length = " + shortest(e.range) +
-                   ", must be finite and > " + name + ".onset (" + shortest(e.onset) + "); give a length of " +
-                   "at least " + shortest(e.onset * 1e-15) + " or set " + name + ".range");
-    }
-    if (e.range <= e.onset)
-      c.fail("range", toml_float(e.range), "must be > " + name + ".onset (" + shortest(e.onset) + ")");
-  };
-  return s;
-}
-
-Schema<VanDerWaalsSection> vdw_schema() {
-  using W = VanDerWaalsSection;
-  Schema<W> s;
-  s.name = "vdw";
-  s.fields = {
-      real("strength", &W::strength, at_least(0)),
-      real("epsilon", &W::epsilon, above(0)),
-      real("offset", &W::offset, at_least(0)),
-      real("range", &W::range, above(0)),
-  };
-  return s;
-}
-
-Schema<ContactSection> contact_schema() {
-  using K = ContactSection;
-  Schema<K> s;
-  s.name = "contact";
-  // kt = 0 means k_n/δ_c; the resolved scene records the value actually used.
-  Field<K> kt = real("kt", &K::kt, at_least(0));
-  kt.write = [](const K& k) { return toml_float(k.kt > 0 ? k.kt : k.kn / k.delta_c); };
-  s.fields = {
-      choice("normal", &K::normal, {{"hertz", NormalLaw::hertz}, {"linear", NormalLaw::linear}}),
-      real("kn", &K::kn, above(0)),
-      real("asperity_height", &K::asperity_height, at_least(0)),
-      real("delta_c", &K::delta_c, above(0)),
-      kt,
-      choice("friction", &K::friction,
-             {{"none", FrictionLaw::none},
-              {"constant", FrictionLaw::constant},
-              {"log_decay", FrictionLaw::log_decay},
-              {"brizmer", FrictionLaw::brizmer},
-              {"exponential", FrictionLaw::exponential}}),
-      real("mu", &K::mu, at_least(0)),
-      real("mu_min", &K::mu_min, at_least(0)),
-      real("mu_max", &K::mu_max, at_least(0)),
-      real("log_a", &K::log_a, any_real()),
-      real("log_b", &K::log_b, any_real()),
-      choice("sliding", &K::sliding,
+      choice("sliding", &T::sliding,
              {{"explicit", SlidingScheme::explicit_normal_force}, {"implicit", SlidingScheme::implicit_normal_force}}),
-      integer("fixed_point_passes", &K::fixed_point_passes, 0),
-      integer("newton_iterations", &K::newton_iterations, 0),
-      real("newton_tolerance", &K::newton_tolerance, above(0)),
-      choice("newton_geometry", &K::newton_geometry,
+      integer("fixed_point_passes", &T::fixed_point_passes, 0),
+      integer("newton_iterations", &T::newton_iterations, 0),
+      real("newton_tolerance", &T::newton_tolerance, above(0)),
+      choice("newton_geometry", &T::newton_geometry,
              {{"linear", NewtonGeometry::linear}, {"exact", NewtonGeometry::exact}}),
-      choice("newton_damping", &K::newton_damping,
+      choice("newton_damping", &T::newton_damping,
              {{"halving", NewtonDamping::halving}, {"line_search", NewtonDamping::line_search}}),
-      choice("step", &K::step, {{"linearised", ContactStep::linearised}, {"consistent", ContactStep::consistent}}),
-      real("augmentation", &K::augmentation, above(0)),
-      choice("consistent_jacobian", &K::consistent_jacobian,
+      choice("contact_step", &T::contact_step,
+             {{"linearised", ContactStep::linearised}, {"consistent", ContactStep::consistent}}),
+      real("augmentation", &T::augmentation, above(0)),
+      choice("consistent_jacobian", &T::consistent_jacobian,
              {{"full", ConsistentJacobian::full}, {"spd", ConsistentJacobian::spd}}),
-  };
-  s.finish = [](K& k, const Context& c) {
-    if (!c.has("delta_c")) {
-      // Smooth spheres (h_r = 0) have no asperity scale to take δ_c from; the Hertz law and the default
-      // k_t = k_n/δ_c both need one, so it must be stated.
-      if (k.asperity_height == 0)
-        c.fail("contact.delta_c must be given (> 0) when contact.asperity_height = 0: its default, "
-               "0.05 * asperity_height, would be 0");
-      k.delta_c = 0.05 * k.asperity_height;
-      if (std::fpclassify(k.delta_c) == FP_SUBNORMAL)
-        c.fail("asperity_height", toml_float(k.asperity_height),
-               "its default contact.delta_c = 0.05 * asperity_height is below the smallest normal double; give "
-               "contact.delta_c or a larger asperity_height");
-    }
-    // Derived, so no range check saw it: k_n/δ_c must be a number a run can use.
-    if (k.kt == 0 && !std::isfinite(k.kn / k.delta_c))
-      c.fail("kn", toml_float(k.kn),
-             "the default contact.kt = kn / delta_c (delta_c = " + shortest(k.delta_c) + ") overflows; give "
-             "contact.kt, a smaller kn or a larger delta_c");
-    if (k.mu_max < k.mu_min)
-      c.fail("mu_max", toml_float(k.mu_max), "must be >= contact.mu_min (" + shortest(k.mu_min) + ")");
-    // A kt equal to its default reads back as the default, so a resolved scene gives the identical Scene.
-    if (k.kt == k.kn / k.delta_c) k.kt = 0;
   };
   return s;
 }
@@ -778,16 +746,10 @@ Schema<StressSection> stress_schema() {
   return s;
 }
 
-// In the order of the resolved scene.
+// In the order of the resolved scene: the run's sections, then the registered interactions by position.
 const std::vector<Section>& sections() {
   static const std::vector<Section> all = [] {
-    ExponentialRepulsionSection dlvo;  // the struct defaults are DLVO's
-    ExponentialRepulsionSection hydration;
-    hydration.force = 10.0;
-    hydration.length = 1e-3;
-    hydration.onset = 0.01;
-    hydration.range = 0.02;
-    return std::vector<Section>{
+    std::vector<Section> out{
         always(particles_schema(), &Scene::particles),
         always(flow_schema(), &Scene::flow),
         always(time_schema(), &Scene::time),
@@ -795,14 +757,27 @@ const std::vector<Section>& sections() {
         always(solver_schema(), &Scene::solver),
         always(output_schema(), &Scene::output),
         always(stress_schema(), &Scene::stress),
-        interaction(lubrication_schema(), &Scene::lubrication),
-        interaction(exponential_schema("repulsion", dlvo, true), &Scene::repulsion),
-        interaction(exponential_schema("nondlvo", hydration, false), &Scene::nondlvo),
-        interaction(vdw_schema(), &Scene::vdw),
-        interaction(contact_schema(), &Scene::contact),
     };
+    for (const auto& entry : interaction_entries()) out.push_back(registered_interaction(entry));
+    return out;
   }();
   return all;
+}
+
+// Keys that moved to another section: named, with the new place, instead of "unknown key".
+const std::map<std::string, std::string>& moved_keys() {
+  static const std::map<std::string, std::string> moved = {
+      {"contact.sliding", "time.sliding"},
+      {"contact.fixed_point_passes", "time.fixed_point_passes"},
+      {"contact.newton_iterations", "time.newton_iterations"},
+      {"contact.newton_tolerance", "time.newton_tolerance"},
+      {"contact.newton_geometry", "time.newton_geometry"},
+      {"contact.newton_damping", "time.newton_damping"},
+      {"contact.step", "time.contact_step"},
+      {"contact.augmentation", "time.augmentation"},
+      {"contact.consistent_jacobian", "time.consistent_jacobian"},
+  };
+  return moved;
 }
 
 const Section* find_section(const std::string& name) {
@@ -898,6 +873,15 @@ Scene build(Value root, const std::string& source, const std::vector<std::string
              section_list());
     }
     if (!v->is_table()) c.fail(k + " = " + show(*v) + ": must be a section ([" + k + "])");
+  }
+
+  for (const auto& [old_key, new_key] : moved_keys()) {
+    const auto dot = old_key.find('.');
+    auto it = top.find(old_key.substr(0, dot));
+    if (it == top.end() || !it->second.is_table() || !it->second.as_table().count(old_key.substr(dot + 1))) continue;
+    auto via = c.overrides.find(old_key);
+    const std::string where = via == c.overrides.end() ? "" : " (from override '" + via->second + "')";
+    c.fail(old_key + where + " is a setting of the time step now: write it as " + new_key + " (same values)");
   }
 
   Scene scene;

@@ -23,8 +23,8 @@ PairResponse AsperityContact::evaluate(const PairGeometry& g, const PairKinemati
   PairResponse r;
   const double delta = p_.asperity_height - g.h;
   // New-contact rule (docs/model.md §5.3): k'_n vanishes at δ = 0, so use the secant to the predicted deformation.
-  const ForceLaw now = normal_contact_force(delta, p_.normal);
-  auto force_at = [&](double h) { return normal_contact_force(p_.asperity_height - h, p_.normal).force; };
+  const ForceLaw now = normal_contact_force(delta, p_);
+  auto force_at = [&](double h) { return normal_contact_force(p_.asperity_height - h, p_).force; };
   r.normal_stiffness = predicted_stiffness(force_at, g.h, g.h + dt * previous.normal, now.force, now.stiffness);
   r.normal_force = now.force;
   if (delta <= 0) {
@@ -33,13 +33,13 @@ PairResponse AsperityContact::evaluate(const PairGeometry& g, const PairKinemati
   }
   history.in_contact = true;
   rotate_into_plane(history.spring, g.n);
-  const double X = std::pow(delta / p_.normal.delta_c, 1.5);
+  const double X = std::pow(delta / p_.delta_c, 1.5);
   const double lambda_c = p_.asperity_height > 0 ? g.h / p_.asperity_height : 0.0;
-  history.mu = friction_coefficient(p_.friction, X, lambda_c);
+  history.mu = friction_coefficient(p_, X, lambda_c);
   const double limit = history.mu * now.force;
   // A spring beyond the cap of the new normal force is brought back to it; whether the contact slides is
   // decided by the end-of-step spring alone (advance), so a contact that advance found sticking stays so.
-  if (p_.kt * history.spring.norm() > limit) history.spring *= limit / (p_.kt * history.spring.norm());
+  if (kt_ * history.spring.norm() > limit) history.spring *= limit / (kt_ * history.spring.norm());
   // μ = 0 (friction "none", or a law clamped to μ_min = 0) holds no tangential force at all. Such a contact
   // must not stick, not even in its first step, when its spring is still zero: the implicit spring would lock
   // the contact point for that step and act as friction in the force balance and the stress.
@@ -48,11 +48,12 @@ PairResponse AsperityContact::evaluate(const PairGeometry& g, const PairKinemati
     const double length = history.spring.norm();
     if (length > 0) {
       r.tangential_force = history.spring * (limit / length);
-      if (p_.implicit_sliding) r.tangential_per_normal = history.spring * (history.mu / length);
+      // dF_t/dF_n, used where the Coulomb force follows the implicit normal force (time.sliding = "implicit").
+      r.tangential_per_normal = history.spring * (history.mu / length);
     }
   } else {
-    r.tangential_force = p_.kt * history.spring;
-    r.tangential_stiffness = p_.kt;
+    r.tangential_force = kt_ * history.spring;
+    r.tangential_stiffness = kt_;
   }
   return r;
 }
@@ -70,13 +71,13 @@ bool AsperityContact::advance(const PairGeometry& g, const PairKinematics& solve
   // the implicit spring then takes up what the balance needs, and slides again if that exceeds μF_n.
   if (was_sliding && solved.tangential.dot(history.spring) < 0) {
     history.sliding = false;
-    const double held = p_.kt * history.spring.norm();
+    const double held = kt_ * history.spring.norm();
     if (held > limit) history.spring *= limit / held;
     return true;
   }
   history.spring += dt * solved.tangential;
   rotate_into_plane(history.spring, g.n);
-  const double trial = p_.kt * history.spring.norm();
+  const double trial = kt_ * history.spring.norm();
   history.sliding = trial > limit;
   if (history.sliding && trial > 0) history.spring *= limit / trial;
   return history.sliding != was_sliding;
@@ -88,19 +89,87 @@ CoulombLimit AsperityContact::coulomb_limit(const PairGeometry& at) const {
   CoulombLimit out;
   const double delta = p_.asperity_height - at.h;
   if (delta <= 0) return out;
-  const ForceLaw normal = normal_contact_force(delta, p_.normal);
-  const double X = std::pow(delta / p_.normal.delta_c, 1.5);
+  const ForceLaw normal = normal_contact_force(delta, p_);
+  const double X = std::pow(delta / p_.delta_c, 1.5);
   const double lambda_c = p_.asperity_height > 0 ? at.h / p_.asperity_height : 0.0;
-  const double mu = friction_coefficient(p_.friction, X, lambda_c);
+  const double mu = friction_coefficient(p_, X, lambda_c);
   out.limit = mu * normal.force;
   out.per_normal = mu;
   if (normal.stiffness > 0) {
     const double dX = 1.5 * X / delta;
     const double dlambda_c = p_.asperity_height > 0 ? -1.0 / p_.asperity_height : 0.0;
     out.per_normal += normal.force / normal.stiffness *
-                      friction_coefficient_slope(p_.friction, X, lambda_c, dX, dlambda_c);
+                      friction_coefficient_slope(p_, X, lambda_c, dX, dlambda_c);
   }
   return out;
 }
 
+}  // namespace stribeck
+
+// ------------------------------------------------------------------------------------------------
+// The [contact] section.
+#include "physics/interaction_registry.hpp"
+
+namespace stribeck {
+namespace {
+
+InteractionEntry contact_entry() {
+  using K = AsperityContactParameters;
+  InteractionEntry e;
+  e.position = 50;
+  e.section.name = "contact";
+  e.section.defaults = K{};
+  // kt = 0 means k_n/δ_c; the resolved scene records the value actually used.
+  ParameterKey kt = real_key<K>("kt", &K::kt, at_least(0));
+  kt.load = [](const std::any& a) { return ParameterValue(std::any_cast<const K&>(a).spring_stiffness()); };
+  e.section.keys = {
+      choice_key<K, NormalLaw>("normal", &K::normal,
+                               {{"hertz", NormalLaw::hertz}, {"linear", NormalLaw::linear}}),
+      real_key<K>("kn", &K::kn, above(0)),
+      real_key<K>("asperity_height", &K::asperity_height, at_least(0)),
+      real_key<K>("delta_c", &K::delta_c, above(0)),
+      kt,
+      choice_key<K, FrictionLaw>("friction", &K::friction,
+                                 {{"none", FrictionLaw::none},
+                                  {"constant", FrictionLaw::constant},
+                                  {"log_decay", FrictionLaw::log_decay},
+                                  {"brizmer", FrictionLaw::brizmer},
+                                  {"exponential", FrictionLaw::exponential}}),
+      real_key<K>("mu", &K::mu, at_least(0)),
+      real_key<K>("mu_min", &K::mu_min, at_least(0)),
+      real_key<K>("mu_max", &K::mu_max, at_least(0)),
+      real_key<K>("log_a", &K::log_a, any_value()),
+      real_key<K>("log_b", &K::log_b, any_value()),
+  };
+  e.section.finish = [](std::any& a, const SectionCheck& c) {
+    K& k = std::any_cast<K&>(a);
+    if (!c.given("delta_c")) {
+      // Smooth spheres (h_r = 0) have no asperity scale to take δ_c from; the Hertz law and the default
+      // k_t = k_n/δ_c both need one, so it must be stated.
+      if (k.asperity_height == 0)
+        c.fail("contact.delta_c must be given (> 0) when contact.asperity_height = 0: its default, "
+               "0.05 * asperity_height, would be 0");
+      k.delta_c = 0.05 * k.asperity_height;
+      if (std::fpclassify(k.delta_c) == FP_SUBNORMAL)
+        c.fail("asperity_height", c.value_text(k.asperity_height),
+               "its default contact.delta_c = 0.05 * asperity_height is below the smallest normal double; give "
+               "contact.delta_c or a larger asperity_height");
+    }
+    // Derived, so no range check saw it: k_n/δ_c must be a number a run can use.
+    if (k.kt == 0 && !std::isfinite(k.kn / k.delta_c))
+      c.fail("kn", c.value_text(k.kn),
+             "the default contact.kt = kn / delta_c (delta_c = " + c.number(k.delta_c) + ") overflows; give "
+             "contact.kt, a smaller kn or a larger delta_c");
+    if (k.mu_max < k.mu_min)
+      c.fail("mu_max", c.value_text(k.mu_max), "must be >= contact.mu_min (" + c.number(k.mu_min) + ")");
+    // A kt equal to its default reads back as the default, so a resolved scene gives the identical Scene.
+    if (k.kt == k.kn / k.delta_c) k.kt = 0;
+  };
+  e.make = [](const std::any& p) { return std::make_unique<AsperityContact>(std::any_cast<const K&>(p)); };
+  return e;
+}
+
+const InteractionRegistration registered(contact_entry());
+
+}  // namespace
 }  // namespace stribeck

@@ -7,18 +7,17 @@
 
 namespace stribeck {
 
-struct AsperityContactParameters {
-  NormalContactParameters normal;
+// The [contact] section of a scene: the normal law's and the friction law's parameters, flat (kn, delta_c,
+// friction, mu, ...), and the asperity scale and tangential spring.
+struct AsperityContactParameters : NormalContactParameters, FrictionParameters {
   double asperity_height = 0.01;  // h_r: contact for h <= h_r, deformation δ = h_r - h
-  double kt = 2e6;                // tangential spring stiffness
-  // Sliding contacts report dF_t/dF_n so that their Coulomb force can follow the implicit normal force.
-  bool implicit_sliding = false;
-  FrictionParameters friction;
+  double kt = 0.0;                // tangential spring stiffness; 0 = k_n / δ_c (docs/model.md §4.4, a choice)
+  double spring_stiffness() const { return kt > 0 ? kt : kn / delta_c; }
 };
 
 class AsperityContact final : public PairInteraction {
  public:
-  explicit AsperityContact(const AsperityContactParameters& p) : p_(p) {}
+  explicit AsperityContact(const AsperityContactParameters& p) : p_(p), kt_(p.spring_stiffness()) {}
   std::string name() const override { return "contact"; }
   StressGroup group() const override { return StressGroup::contact; }
   double range(double, double) const override { return p_.asperity_height; }
@@ -27,12 +26,13 @@ class AsperityContact final : public PairInteraction {
                         ContactHistory& history) const override;
   bool advance(const PairGeometry& g, const PairKinematics& solved, double dt, const PairResponse& r,
                ContactHistory& history) const override;
-  double spring_stiffness() const override { return p_.kt; }
+  double spring_stiffness() const override { return kt_; }
   CoulombLimit coulomb_limit(const PairGeometry& at) const override;
   const AsperityContactParameters& parameters() const { return p_; }
 
  private:
   AsperityContactParameters p_;
+  double kt_;
 };
 
 }  // namespace stribeck

@@ -7,7 +7,7 @@ namespace stribeck {
 ForceLaw normal_contact_force(double delta, const NormalContactParameters& p) {
   ForceLaw f;
   if (delta <= 0) return f;
-  if (p.law == NormalLawKind::linear) {
+  if (p.normal == NormalLaw::linear) {
     f.force = p.kn * delta;
     f.stiffness = p.kn;
     return f;

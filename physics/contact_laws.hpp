@@ -4,10 +4,10 @@
 
 namespace stribeck {
 
-enum class NormalLawKind { hertz, linear };
+enum class NormalLaw { hertz, linear };
 
 struct NormalContactParameters {
-  NormalLawKind law = NormalLawKind::hertz;
+  NormalLaw normal = NormalLaw::hertz;
   double kn = 1000.0;         // Hertz prefactor, or linear stiffness
   double delta_c = 0.0005;    // Hertz reference deformation
 };

@@ -4,10 +4,10 @@
 
 namespace stribeck {
 
-enum class FrictionLawKind { none, constant, log_decay, brizmer, exponential };
+enum class FrictionLaw { none, constant, log_decay, brizmer, exponential };
 
 struct FrictionParameters {
-  FrictionLawKind law = FrictionLawKind::log_decay;
+  FrictionLaw friction = FrictionLaw::log_decay;
   double mu = 1.0;                   // constant law
   double log_a = 1.0 / 3.0, log_b = -0.2;  // log_decay: μ = -a ln X + b
   double mu_min = 0.0, mu_max = 1.0; // clamp applied to every law (a choice, docs/model.md §4.5)

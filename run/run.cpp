@@ -103,7 +103,7 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
       throw std::runtime_error("output.directory = '" + scene.output.directory +
                                "' already holds a completed run; remove it or choose another directory");
   }
-  ObservableRecorder rec(scene.contact ? scene.contact->asperity_height : 0.01);
+  ObservableRecorder rec(contact_section(scene) ? contact_section(scene)->asperity_height : 0.01);
   Schedule schedule{scene.output.sample_every, scene.output.snapshot_every, scene.output.checkpoint_every, 1};
   const bool resumed = restore_checkpoint(scene, sim, rec, schedule);
   outcome.resumed = resumed;

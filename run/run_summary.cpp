@@ -36,10 +36,10 @@ nlohmann::json run_warnings(const nlohmann::json& averages, double retries_per_s
     std::snprintf(text, sizeof text,
                   "the velocity reversed between successive steps in %.0f %% of the steady-state steps: the step "
                   "is too long for the contacts it resolves and the averages are biased. Use "
-                  "contact.fixed_point_passes = 1 or a smaller time.max_displacement%s",
+                  "time.fixed_point_passes = 1 or a smaller time.max_displacement%s",
                   100 * fraction,
-                  unconverged > 0.5 ? "; Newton stopped before contact.newton_tolerance in most steps, so with "
-                                      "contact.newton_geometry = \"exact\" raise contact.newton_iterations (40)"
+                  unconverged > 0.5 ? "; Newton stopped before time.newton_tolerance in most steps, so with "
+                                      "time.newton_geometry = \"exact\" raise time.newton_iterations (40)"
                                     : "");
     warnings.push_back(text);
   }
@@ -48,8 +48,8 @@ nlohmann::json run_warnings(const nlohmann::json& averages, double retries_per_s
     std::snprintf(text, sizeof text,
                   "each step was redone at a shorter step %.1f times on average: the nominal step (time.dt or "
                   "time.max_displacement) almost always fails, and a shorter one would cost less. With "
-                  "time.retry_failed_steps a Newton that stops before contact.newton_tolerance counts as "
-                  "failed: converge it (contact.newton_iterations = 40) or leave the retry off",
+                  "time.retry_failed_steps a Newton that stops before time.newton_tolerance counts as "
+                  "failed: converge it (time.newton_iterations = 40) or leave the retry off",
                   retries_per_step);
     warnings.push_back(text);
   }

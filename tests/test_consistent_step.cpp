@@ -1,4 +1,4 @@
-// contact.step = "consistent" (docs/model.md §5.12): the whole backward-Euler step, friction included, as one
+// time.contact_step = "consistent" (docs/model.md §5.12): the whole backward-Euler step, friction included, as one
 // nonlinear problem. Checked on two spheres against closed forms and an independent force balance, the Newton
 // matrix against finite differences of the step's residual, and Newton's local rate on a sheared φ = 0.57 state.
 #include <catch2/catch.hpp>
@@ -6,6 +6,10 @@
 #include <cmath>
 #include <sstream>
 
+#include "engine/interactions.hpp"
+#include "physics/lubrication.hpp"
+#include "physics/repulsion.hpp"
+#include "physics/van_der_waals_attraction.hpp"
 #include "run/initial_configuration.hpp"
 #include "io/scene_reader.hpp"
 #include "physics/contact_laws.hpp"
@@ -20,9 +24,9 @@ namespace {
 // constant μ, the consistent step converged to 10⁻¹⁰ (its measure's round-off floor is about 2·10⁻¹¹ here).
 Scene pair_scene(double mu) {
   Scene scene = testing::contact_scene(FrictionLaw::constant, mu);
-  scene.lubrication.reset();
-  scene.contact->step = ContactStep::consistent;
-  scene.contact->newton_tolerance = 1e-10;
+  scene.interactions.erase("lubrication");
+  scene.time.contact_step = ContactStep::consistent;
+  scene.time.newton_tolerance = 1e-10;
   return scene;
 }
 
@@ -57,9 +61,9 @@ PairStep one_step(const Scene& scene, double gap, const Eigen::VectorXd& load) {
 // assembler: load - drag V + the Hertz force of the final separation along it + the spring force k_t ξ of the
 // final spring (on i, torques about the contact point at the start of the step, docs/model.md §4.4).
 Eigen::VectorXd balance(const Scene& scene, const PairStep& s) {
-  const NormalContactParameters hertz{NormalLawKind::hertz, scene.contact->kn, scene.contact->delta_c};
-  const double kt = scene.contact->kn / scene.contact->delta_c;
-  const double fn = normal_contact_force(scene.contact->asperity_height - (s.d1.norm() - 2.0), hertz).force;
+  const NormalContactParameters hertz{NormalLaw::hertz, contact_section(scene)->kn, contact_section(scene)->delta_c};
+  const double kt = contact_section(scene)->kn / contact_section(scene)->delta_c;
+  const double fn = normal_contact_force(contact_section(scene)->asperity_height - (s.d1.norm() - 2.0), hertz).force;
   const Vec3 n1 = s.d1.normalized(), n0 = s.d0.normalized(), ft = kt * s.spring;
   Eigen::VectorXd r = s.load;
   for (int i = 0; i < 2; ++i) {
@@ -74,7 +78,7 @@ Eigen::VectorXd balance(const Scene& scene, const PairStep& s) {
 }
 
 double hertz_deformation(const Scene& scene, double load) {
-  return scene.contact->delta_c * std::pow(load / scene.contact->kn, 2.0 / 3.0);
+  return contact_section(scene)->delta_c * std::pow(load / contact_section(scene)->kn, 2.0 / 3.0);
 }
 
 }  // namespace
@@ -91,25 +95,25 @@ TEST_CASE("two spheres pressed and sheared at 10⁴ times the explicit step: sti
   const double mu = 0.5, N = 10.0;
   const Scene scene0 = pair_scene(mu);
   const double delta = hertz_deformation(scene0, N);
-  const double delta_c = scene0.contact->delta_c;
-  const double kn_tangent = 1.5 * scene0.contact->kn / delta_c * std::sqrt(delta / delta_c);
+  const double delta_c = contact_section(scene0)->delta_c;
+  const double kn_tangent = 1.5 * contact_section(scene0)->kn / delta_c * std::sqrt(delta / delta_c);
   // Explicit Euler on the normal law with self drag alone: stable below 2 / λ_max(R⁻¹ k b bᵀ) = 1/k.
   const double dt = 1e4 / kn_tangent;
   Scene scene = scene0;
   scene.time.dt = dt;
-  const double kt = scene.contact->kn / scene.contact->delta_c;
-  const double r0 = 2.0 + scene.contact->asperity_height - delta;
+  const double kt = contact_section(scene)->kn / contact_section(scene)->delta_c;
+  const double r0 = 2.0 + contact_section(scene)->asperity_height - delta;
   const double beta0 = dt * kt * (2.0 / (1.0 - 2.0 * dt * N / r0) + 1.5);
   const double threshold = mu * N * (1 + beta0) / beta0;
   // Above T* the pair slides by 2 dt (T - μF_n) in the step, which opens it by about the square over 2r: kept well
   // below the deformation, so that the contact stays loaded.
   for (double fraction : {0.5, 0.99, 1.01, 1.02}) {
     const double T = fraction * threshold;
-    const PairStep s = one_step(scene, scene.contact->asperity_height - delta, testing::squeeze_and_shear(N, T));
+    const PairStep s = one_step(scene, contact_section(scene)->asperity_height - delta, testing::squeeze_and_shear(N, T));
     const Eigen::VectorXd r = balance(scene, s);
     const double fn =
-        normal_contact_force(scene.contact->asperity_height - (s.d1.norm() - 2.0),
-                             NormalContactParameters{NormalLawKind::hertz, scene.contact->kn, scene.contact->delta_c})
+        normal_contact_force(contact_section(scene)->asperity_height - (s.d1.norm() - 2.0),
+                             NormalContactParameters{NormalLaw::hertz, contact_section(scene)->kn, contact_section(scene)->delta_c})
             .force;
     const double ft = kt * s.spring.norm();
     INFO("T/T* = " << fraction << ": dt " << dt << ", Newton iterations " << s.report.newton_iterations
@@ -143,10 +147,10 @@ TEST_CASE("a contact that opens within the consistent step carries no tensile fo
   Scene scene = pair_scene(0.5);
   scene.time.dt = 1e-4;
   Eigen::VectorXd load = testing::squeeze_and_shear(-pull, 0.3 * pull);
-  const PairStep s = one_step(scene, scene.contact->asperity_height - delta0, load);
+  const PairStep s = one_step(scene, contact_section(scene)->asperity_height - delta0, load);
   INFO("gap at the end " << s.d1.norm() - 2.0 << ", Newton iterations " << s.report.newton_iterations);
   REQUIRE_FALSE(s.report.newton_unconverged);
-  CHECK(s.d1.norm() - 2.0 > scene.contact->asperity_height);
+  CHECK(s.d1.norm() - 2.0 > contact_section(scene)->asperity_height);
   CHECK_FALSE(s.in_contact);
   CHECK(s.spring.norm() == 0);
   Eigen::VectorXd free = load;
@@ -165,7 +169,7 @@ TEST_CASE("a contact that closes within the consistent step balances the force o
   const PairStep s = one_step(scene, 0.03, testing::squeeze_and_shear(N, 0.0));
   INFO("gap at the end " << s.d1.norm() - 2.0 << ", Newton iterations " << s.report.newton_iterations);
   REQUIRE_FALSE(s.report.newton_unconverged);
-  CHECK(s.d1.norm() - 2.0 < scene.contact->asperity_height);
+  CHECK(s.d1.norm() - 2.0 < contact_section(scene)->asperity_height);
   CHECK(s.in_contact);
   CHECK(balance(scene, s).norm() <= 1e-10 * N);
 }
@@ -186,7 +190,7 @@ struct PairAssembly {
   LeesEdwardsBox box;
   PairAssembly(double dt, double gap) : config(testing::two_spheres(gap)), box(config.box) {
     scene = testing::contact_scene(FrictionLaw::log_decay);
-    scene.contact->kn = 1e4;
+    contact_section(scene)->kn = 1e4;
     components = make_interactions(scene);
     std::vector<const PairInteraction*> raw;
     for (auto& c : components) raw.push_back(c.get());
@@ -342,7 +346,7 @@ TEST_CASE("Newton on the consistent step converges quadratically near the soluti
   const std::string data = std::string(STRIBECK_SOURCE_DIR) + "/tests/data/phi057_kn1e5_sheared.txt";
   const Scene scene = read_scene(std::string(STRIBECK_SOURCE_DIR) + "/cases/paper/phi057_log_decay.toml",
                                  {"particles.configuration=" + data, "flow.shear_rate=10", "contact.kn=1e5",
-                                  "time.dt=2.353e-6", "contact.step=consistent", "contact.newton_tolerance=1e-8",
+                                  "time.dt=2.353e-6", "time.contact_step=consistent", "time.newton_tolerance=1e-8",
                                   "flow.strain=1", "flow.steady_from=0"});
   Simulation sim(scene, initial_configuration(scene));
   int checked = 0;

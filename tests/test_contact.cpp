@@ -2,6 +2,10 @@
 // cap, tangential history under rotation and across the Lees–Edwards boundary, implicit stability.
 #include <catch2/catch.hpp>
 
+#include "engine/interactions.hpp"
+#include "physics/lubrication.hpp"
+#include "physics/repulsion.hpp"
+#include "physics/van_der_waals_attraction.hpp"
 #include "physics/asperity_contact.hpp"
 #include "physics/contact_laws.hpp"
 #include "test_support.hpp"
@@ -103,12 +107,12 @@ TEST_CASE("a contact with μ = 0 carries no tangential force, not even in its fi
   const double load = 10.0, shear = 2.0;
   for (FrictionLaw law : {FrictionLaw::none, FrictionLaw::log_decay}) {
     Scene scene = contact_scene(law);
-    scene.lubrication.reset();  // drag alone: each sphere then moves at U = F / (6πη0 a) = F
+    scene.interactions.erase("lubrication");  // drag alone: each sphere then moves at U = F / (6πη0 a) = F
     // log_decay clamps to μ_min = 0 beyond X = F_n/k_n = e^{-0.6}: take X = 0.8.
-    if (law == FrictionLaw::log_decay) scene.contact->kn = load / 0.8;
+    if (law == FrictionLaw::log_decay) contact_section(scene)->kn = load / 0.8;
     scene.time.dt = 1e-3;
-    const double delta_eq = scene.contact->delta_c * std::pow(load / scene.contact->kn, 2.0 / 3.0);
-    Simulation sim(scene, two_spheres(scene.contact->asperity_height - delta_eq));
+    const double delta_eq = contact_section(scene)->delta_c * std::pow(load / contact_section(scene)->kn, 2.0 / 3.0);
+    Simulation sim(scene, two_spheres(contact_section(scene)->asperity_height - delta_eq));
     sim.set_shear_rate(0.0);
     sim.set_external_load(testing::squeeze_and_shear(load, shear));
     sim.step();
@@ -155,8 +159,8 @@ TEST_CASE("a sliding contact whose drive drops below μF_n sticks instead of cha
 
 TEST_CASE("rotating a pair rigidly keeps |ξ_t| and keeps ξ_t in the tangent plane", "[contact]") {
   AsperityContactParameters p;
-  p.friction.law = FrictionLawKind::constant;
-  p.friction.mu = 1.0;
+  p.friction = FrictionLaw::constant;
+  p.mu = 1.0;
   const AsperityContact contact(p);
   std::mt19937_64 rng(21);
   for (int trial = 0; trial < 50; ++trial) {
@@ -207,8 +211,8 @@ TEST_CASE("a contact across the Lees–Edwards boundary accumulates the same ξ_
 TEST_CASE("pressed into the non-DLVO barrier or into Hertz contact at 100x the explicit limit", "[contact][implicit]") {
   SECTION("non-DLVO barrier") {
     Scene scene;
-    scene.lubrication = LubricationSection{};
-    scene.nondlvo = ExponentialRepulsionSection{10.0, 1e-3, 0.01, 0.02, false};
+    scene.interactions.set("lubrication", LubricationParameters{});
+    scene.interactions.set("nondlvo", ExponentialRepulsionParameters{10.0, 1e-3, 0.01, 0.02, false});
     const double load = 5.0;
     const double h_eq = 0.01 + 1e-3 * std::log(10.0 / load);
     const double dt = 100 * testing::explicit_limit(h_eq, load / 1e-3);
@@ -243,7 +247,7 @@ TEST_CASE("an opening Hertz contact: one linearised step turns attractive and ho
           "[contact][implicit][newton]") {
   const double delta0 = 1e-4, h0 = 0.01 - delta0, pull = 200.0, dt = 1e-2;
   Scene scene = contact_scene(FrictionLaw::none);
-  const NormalContactParameters hertz{NormalLawKind::hertz, scene.contact->kn, scene.contact->delta_c};
+  const NormalContactParameters hertz{NormalLaw::hertz, contact_section(scene)->kn, contact_section(scene)->delta_c};
   const Vector12 b = normal_operator(Vec3(1, 0, 0));
   const double m = b.dot(testing::two_sphere_resistance(h0).ldlt().solve(b));
   const ForceLaw f0 = normal_contact_force(delta0, hertz);
@@ -255,8 +259,8 @@ TEST_CASE("an opening Hertz contact: one linearised step turns attractive and ho
                                  << end_force_linear);
 
   auto opening = [&](int newton_iterations) {
-    scene.contact->newton_iterations = newton_iterations;
-    scene.contact->newton_tolerance = 1e-14;
+    scene.time.newton_iterations = newton_iterations;
+    scene.time.newton_tolerance = 1e-14;
     const testing::PairRun run = testing::press_pair(scene, Scheme::implicit, dt, -pull, 1, h0);
     REQUIRE_FALSE(run.diverged);
     return run.gap - h0;
@@ -267,7 +271,7 @@ TEST_CASE("an opening Hertz contact: one linearised step turns attractive and ho
   CHECK(opening(5) == Approx(opening_be).epsilon(1e-10));
 }
 
-// Why contact.newton_geometry = "exact" exists (docs/model.md §5.6): a pair that slides across by s in
+// Why time.newton_geometry = "exact" exists (docs/model.md §5.6): a pair that slides across by s in
 // one step opens by about s²/(2r) beyond the straight-line gap h + dt n·Δu. At stiff asperities that is more
 // than the contact's deformation, so a step balanced on the straight-line gap, Newton-converged or not, ends
 // with its contact unloaded. Exact Newton must end the step with the force it balanced equal to the law at
@@ -275,15 +279,15 @@ TEST_CASE("an opening Hertz contact: one linearised step turns attractive and ho
 TEST_CASE("a contact slid across in one step: exact Newton balances the force of the end-of-step positions",
           "[contact][implicit][newton]") {
   Scene scene = contact_scene(FrictionLaw::none);
-  scene.contact->kn = 1e5;
-  scene.contact->newton_tolerance = 1e-12;
+  contact_section(scene)->kn = 1e5;
+  scene.time.newton_tolerance = 1e-12;
   scene.time.dt = 1e-3;
   const double load = 10.0, shear = 5.0;
-  const double delta_eq = scene.contact->delta_c * std::pow(load / scene.contact->kn, 2.0 / 3.0);
+  const double delta_eq = contact_section(scene)->delta_c * std::pow(load / contact_section(scene)->kn, 2.0 / 3.0);
   using Outcome = testing::SlidContactStep;
   auto one_step = [&](int newton_iterations, NewtonGeometry geometry) {
-    scene.contact->newton_iterations = newton_iterations;
-    scene.contact->newton_geometry = geometry;
+    scene.time.newton_iterations = newton_iterations;
+    scene.time.newton_geometry = geometry;
     return testing::slide_contact_one_step(scene, load, shear);
   };
   const Outcome single = one_step(0, NewtonGeometry::linear), linear = one_step(20, NewtonGeometry::linear),
@@ -300,7 +304,7 @@ TEST_CASE("a contact slid across in one step: exact Newton balances the force of
 
 TEST_CASE("lubrication dissipates: (V'+V_E)·R(V'+V_E) >= 0 every step of a φ = 0.57 run", "[contact][dissipation]") {
   Scene scene = contact_scene(FrictionLaw::log_decay);
-  scene.repulsion = ExponentialRepulsionSection{};
+  scene.interactions.set("repulsion", ExponentialRepulsionParameters{});
   scene.flow.shear_rate = 1.0;
   ConfigurationRequest r;
   r.count = 200;

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <string>
 
+#include "physics/interaction_registry.hpp"
+
 namespace {
 std::string read_text(const std::string& path) {
   std::ifstream in(path);
@@ -17,9 +19,8 @@ std::string read_text(const std::string& path) {
   return text.str();
 }
 
-const std::string kExponential = "exponential repulsion";
-
-// section name → keys, from the schema functions: `s.name = "section";` then field makers `kind("key", ...`.
+// The run's sections, from the schema functions of io/scene_reader.cpp: `s.name = "section";` then field
+// makers `kind("key", ...`; the interactions' sections, from their registrations.
 std::map<std::string, std::set<std::string>> schema_keys(const std::string& source) {
   std::map<std::string, std::set<std::string>> keys;
   const std::regex section(R"re(s\.name = "([a-z_]+)";)re");
@@ -30,17 +31,14 @@ std::map<std::string, std::set<std::string>> schema_keys(const std::string& sour
   for (std::string line; std::getline(lines, line);) {
     std::smatch m;
     if (std::regex_search(line, m, section)) current = m[1];
-    else if (line.find("s.name = name;") != std::string::npos) current = kExponential;
     else if (!current.empty() && std::regex_search(line, m, field)) keys[current].insert(m[2]);
     else if (!current.empty() && std::regex_search(line, m, custom)) keys[current].insert(m[1]);
   }
   // Every interaction section (one that is off unless named) also takes `enabled`.
-  for (const char* interaction : {"lubrication", "vdw", "contact", kExponential.c_str()})
-    if (keys.count(interaction)) keys[interaction].insert("enabled");
-  // One schema serves both exponential repulsions.
-  if (keys.count(kExponential)) {
-    keys["repulsion"] = keys["nondlvo"] = keys[kExponential];
-    keys.erase(kExponential);
+  for (const auto& entry : stribeck::interaction_entries()) {
+    auto& section_keys = keys[entry.section.name];
+    for (const auto& k : entry.section.keys) section_keys.insert(k.key);
+    section_keys.insert("enabled");
   }
   return keys;
 }

@@ -2,6 +2,10 @@
 // every friction law at chosen points, and the clamps.
 #include <catch2/catch.hpp>
 
+#include "engine/interactions.hpp"
+#include "physics/lubrication.hpp"
+#include "physics/repulsion.hpp"
+#include "physics/van_der_waals_attraction.hpp"
 #include "physics/contact_laws.hpp"
 #include "physics/exponential_repulsion.hpp"
 #include "physics/friction_law.hpp"
@@ -26,7 +30,7 @@ TEST_CASE("Hertz and linear normal laws: formula and dF/dδ", "[force-laws]") {
   CHECK(normal_contact_force(0.0, hertz).force == 0.0);
   CHECK(normal_contact_force(-1e-3, hertz).stiffness == 0.0);
   NormalContactParameters linear;
-  linear.law = NormalLawKind::linear;
+  linear.normal = NormalLaw::linear;
   linear.kn = 5e4;
   CHECK(normal_contact_force(2e-3, linear).force == Approx(100.0).epsilon(1e-14));
   CHECK(normal_contact_force(2e-3, linear).stiffness == 5e4);
@@ -62,32 +66,32 @@ TEST_CASE("van der Waals: -F_A/((h-h_r)²+ε), cut at its range, explicit", "[fo
 
 TEST_CASE("friction laws at chosen points and the [0, 1] clamp", "[friction]") {
   FrictionParameters p;
-  p.law = FrictionLawKind::log_decay;
+  p.friction = FrictionLaw::log_decay;
   CHECK(friction_coefficient(p, 0.1, 0.5) == Approx(-std::log(0.1) / 3 - 0.2).epsilon(1e-14));  // 0.5675
   CHECK(friction_coefficient_unclamped(p, 1.0, 0.5) == Approx(-0.2));
   CHECK(friction_coefficient(p, 1.0, 0.5) == 0.0);    // clamped from -0.2
   CHECK(friction_coefficient(p, 1e-3, 0.9) == 1.0);   // clamped from 2.10
   CHECK(friction_coefficient(p, 0.0, 1.0) == 1.0);    // divergent at X → 0
 
-  p.law = FrictionLawKind::brizmer;
+  p.friction = FrictionLaw::brizmer;
   const double z = 0.27 * std::pow(100.0, 0.35);
   CHECK(friction_coefficient(p, 100.0, 0.0) == Approx(0.27 / std::tanh(z)).epsilon(1e-14));  // 0.3087
   CHECK(friction_coefficient_unclamped(p, 1.0, 0.0) == Approx(0.27 / std::tanh(0.27)).epsilon(1e-14));
   CHECK(friction_coefficient(p, 1.0, 0.0) == 1.0);  // 1.024 clamped
 
-  p.law = FrictionLawKind::exponential;
+  p.friction = FrictionLaw::exponential;
   CHECK(friction_coefficient(p, 0.0, 0.5) == Approx(1 - std::exp(-0.5)).epsilon(1e-14));
   CHECK(friction_coefficient(p, 0.0, 0.0) == 0.0);
   CHECK(friction_coefficient(p, 0.0, -0.3) == 0.0);  // base spheres overlapping: λ_c clamped to 0
   CHECK(friction_coefficient(p, 0.0, 0.999) == Approx(1 - std::exp(-0.998001 / 0.001)).epsilon(1e-12));
 
-  p.law = FrictionLawKind::constant;
+  p.friction = FrictionLaw::constant;
   p.mu = 0.4;
   CHECK(friction_coefficient(p, 123.0, 0.2) == 0.4);
   p.mu = 3.0;
   CHECK(friction_coefficient(p, 1.0, 0.2) == 1.0);
   p.mu_max = 5.0;
   CHECK(friction_coefficient(p, 1.0, 0.2) == 3.0);
-  p.law = FrictionLawKind::none;
+  p.friction = FrictionLaw::none;
   CHECK(friction_coefficient(p, 1.0, 0.2) == 0.0);
 }

@@ -18,6 +18,10 @@
 #include <string>
 #include <vector>
 
+#include "engine/interactions.hpp"
+#include "physics/lubrication.hpp"
+#include "physics/repulsion.hpp"
+#include "physics/van_der_waals_attraction.hpp"
 #include "binary_runner.hpp"
 #include "run/initial_configuration.hpp"
 #include "engine/observables.hpp"
@@ -185,7 +189,7 @@ void write_tiny_checkpoint(const std::string& dir) {
   const Scene scene = read_scene(kSource + "/tests/data/restart_scene.toml", {"output.directory=" + dir});
   Simulation sim(scene, initial_configuration(scene));
   for (int k = 0; k < 20; ++k) sim.step();
-  write_checkpoint(scene, sim, ObservableRecorder(scene.contact->asperity_height), Schedule{});
+  write_checkpoint(scene, sim, ObservableRecorder(contact_section(scene)->asperity_height), Schedule{});
 }
 
 }  // namespace
@@ -267,7 +271,7 @@ TEST_CASE("mutated inputs give a valid result or a clear refusal, never a crash,
   // The checkpoint: a mutant that differs from the file written must never be restored.
   const Scene restart = read_scene(kSource + "/tests/data/restart_scene.toml", {"output.directory=" + dir});
   Simulation target(restart, initial_configuration(restart));
-  ObservableRecorder recorder(restart.contact->asperity_height);
+  ObservableRecorder recorder(contact_section(restart)->asperity_height);
   {
     write_file(dir + "/checkpoint.bin", checkpoint);  // the control: the file as written is restored
     Schedule schedule;

@@ -1,4 +1,4 @@
-// Implicit sliding (contact.sliding = "implicit", docs/model.md §5.7): the Coulomb force of a
+// Implicit sliding (time.sliding = "implicit", docs/model.md §5.7): the Coulomb force of a
 // sliding contact follows the implicit normal force, a non-symmetric coupling solved by flexible GMRES
 // preconditioned with the SPD factor. Checked: the Krylov solver on a system where the fixed-point
 // iteration diverges, the force balance and the Coulomb law at the end of a coupled step, and the step it
@@ -9,6 +9,10 @@
 #include <Eigen/LU>
 #include <cmath>
 
+#include "engine/interactions.hpp"
+#include "physics/lubrication.hpp"
+#include "physics/repulsion.hpp"
+#include "physics/van_der_waals_attraction.hpp"
 #include "run/initial_configuration.hpp"
 #include "io/scene_reader.hpp"
 #include "solver/flexible_gmres.hpp"
@@ -71,8 +75,8 @@ TEST_CASE("a coupled sliding step balances forces with |F_t| = μ F_n at the end
                                 Variant{SlidingScheme::explicit_normal_force, 0}}) {
     const SlidingScheme scheme = variant.scheme;
     Scene scene = testing::contact_scene(FrictionLaw::constant, mu);
-    scene.contact->sliding = scheme;
-    scene.contact->newton_iterations = variant.newton_iterations;
+    scene.time.sliding = scheme;
+    scene.time.newton_iterations = variant.newton_iterations;
     scene.time.dt = 1e-3;
     Simulation sim(scene, testing::two_spheres(0.005));
     sim.set_shear_rate(0.0);
@@ -163,7 +167,7 @@ TEST_CASE("on a sheared k_n = 1e5 state every implicit-sliding step has |F_t| = 
   const Scene scene = read_scene(std::string(STRIBECK_SOURCE_DIR) + "/cases/paper/phi057_log_decay.toml",
                                  {"particles.configuration=" + data, "flow.shear_rate=10", "contact.kn=1e5",
                                   "contact.friction=constant", "contact.mu=0.5", "time.dt=2e-5",
-                                  "contact.sliding=implicit", "flow.strain=1", "flow.steady_from=0"});
+                                  "time.sliding=implicit", "flow.strain=1", "flow.steady_from=0"});
   Simulation sim(scene, initial_configuration(scene));
   double worst_coulomb = 0, worst_residual = 0;
   std::size_t sliding_contacts = 0;
@@ -191,8 +195,8 @@ TEST_CASE("Newton iterations and fixed-point passes that find a faster motion sh
   const std::string data = std::string(STRIBECK_SOURCE_DIR) + "/tests/data/phi057_kn1e5_sheared.txt";
   const double max_displacement = 0.01;
   for (const std::vector<std::string>& variant :
-       {std::vector<std::string>{"contact.sliding=implicit", "contact.fixed_point_passes=2"},
-        std::vector<std::string>{"contact.newton_iterations=2", "contact.fixed_point_passes=1"}}) {
+       {std::vector<std::string>{"time.sliding=implicit", "time.fixed_point_passes=2"},
+        std::vector<std::string>{"time.newton_iterations=2", "time.fixed_point_passes=1"}}) {
     std::vector<std::string> overrides = {"particles.configuration=" + data, "flow.shear_rate=10", "contact.kn=1e5",
                                           "time.max_displacement=0.01", "flow.strain=1", "flow.steady_from=0"};
     overrides.insert(overrides.end(), variant.begin(), variant.end());

@@ -15,6 +15,10 @@
 #include <string>
 #include <vector>
 
+#include "engine/interactions.hpp"
+#include "physics/lubrication.hpp"
+#include "physics/repulsion.hpp"
+#include "physics/van_der_waals_attraction.hpp"
 #include "binary_runner.hpp"
 #include "run/initial_configuration.hpp"
 #include "engine/observables.hpp"
@@ -110,7 +114,7 @@ TEST_CASE("a checkpoint damaged after it was written is refused by name, never r
   const Scene first = read_scene(kRestartScene, short_run(fresh_directory("checkpoint_damaged")));
   Simulation sim(first, initial_configuration(first));
   for (int k = 0; k < 30; ++k) sim.step();
-  const ObservableRecorder rec(first.contact->asperity_height);
+  const ObservableRecorder rec(contact_section(first)->asperity_height);
   const std::string file = "/" + std::string(kCheckpointFile);
 
   struct Damage {

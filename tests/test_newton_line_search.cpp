@@ -1,9 +1,13 @@
-// contact.newton_damping = "line_search": the step length along each exact-geometry Newton direction is the
+// time.newton_damping = "line_search": the step length along each exact-geometry Newton direction is the
 // minimum of the step's potential, found from its slope -d·r(V), r the exact end-of-step residual.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 
+#include "engine/interactions.hpp"
+#include "physics/lubrication.hpp"
+#include "physics/repulsion.hpp"
+#include "physics/van_der_waals_attraction.hpp"
 #include "solver/line_search.hpp"
 #include "test_support.hpp"
 
@@ -54,16 +58,16 @@ struct SlidStep {
 SlidStep slid_step(NewtonDamping damping, bool lubrication) {
   SlidStep s;
   s.scene = testing::contact_scene(FrictionLaw::none);
-  if (!lubrication) s.scene.lubrication.reset();
-  s.scene.contact->kn = 1e5;
-  s.scene.contact->newton_geometry = NewtonGeometry::exact;
-  s.scene.contact->newton_damping = damping;
-  s.scene.contact->newton_iterations = 60;
-  s.scene.contact->newton_tolerance = 1e-12;
+  if (!lubrication) s.scene.interactions.erase("lubrication");
+  contact_section(s.scene)->kn = 1e5;
+  s.scene.time.newton_geometry = NewtonGeometry::exact;
+  s.scene.time.newton_damping = damping;
+  s.scene.time.newton_iterations = 60;
+  s.scene.time.newton_tolerance = 1e-12;
   s.scene.time.dt = 1e-3;
   const double force = 10.0, shear = 5.0;
-  const double delta_eq = s.scene.contact->delta_c * std::pow(force / s.scene.contact->kn, 2.0 / 3.0);
-  s.start = testing::two_spheres(s.scene.contact->asperity_height - delta_eq);
+  const double delta_eq = contact_section(s.scene)->delta_c * std::pow(force / contact_section(s.scene)->kn, 2.0 / 3.0);
+  s.start = testing::two_spheres(contact_section(s.scene)->asperity_height - delta_eq);
   s.sim = std::make_unique<Simulation>(s.scene, s.start);
   s.sim->set_shear_rate(0.0);
   s.load = Eigen::VectorXd::Zero(12);
@@ -81,13 +85,13 @@ SlidStep slid_step(NewtonDamping damping, bool lubrication) {
 TEST_CASE("the exact residual is the load, the drag and the Hertz law at the end-of-step separation",
           "[newton][line_search]") {
   const SlidStep s = slid_step(NewtonDamping::line_search, false);
-  const NormalContactParameters hertz{NormalLawKind::hertz, s.scene.contact->kn, s.scene.contact->delta_c};
+  const NormalContactParameters hertz{NormalLaw::hertz, contact_section(s.scene)->kn, contact_section(s.scene)->delta_c};
   const Vec3 d0 = s.start.positions[1] - s.start.positions[0];
   for (double scale : {0.0, 0.5, 1.0, 1.7}) {
     Eigen::VectorXd v = scale * s.sim->velocity();
     v(7) += 0.3 * scale;  // off the solved motion, so that the pair turns
     const Vec3 d = d0 + s.scene.time.dt * (v.segment<3>(6) - v.segment<3>(0));
-    const double f = normal_contact_force(s.scene.contact->asperity_height - (d.norm() - 2.0), hertz).force;
+    const double f = normal_contact_force(contact_section(s.scene)->asperity_height - (d.norm() - 2.0), hertz).force;
     Eigen::VectorXd expected = s.load;
     for (int i = 0; i < 2; ++i) {
       expected.segment<3>(6 * i) -= v.segment<3>(6 * i);                  // 6πη0 a U, a = 1

@@ -3,6 +3,10 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "engine/interactions.hpp"
+#include "physics/lubrication.hpp"
+#include "physics/repulsion.hpp"
+#include "physics/van_der_waals_attraction.hpp"
 #include "assembly/pair_block.hpp"
 #include "physics/resistance_functions.hpp"
 #include "test_support.hpp"

@@ -6,6 +6,10 @@
 #include <filesystem>
 #include <unistd.h>
 
+#include "engine/interactions.hpp"
+#include "physics/lubrication.hpp"
+#include "physics/repulsion.hpp"
+#include "physics/van_der_waals_attraction.hpp"
 #include "run/run_summary.hpp"
 #include "core/binary_archive.hpp"
 
@@ -26,14 +30,14 @@ TEST_CASE("a steady state whose velocity reverses in more than 20 % of its steps
   REQUIRE(w.size() == 1);
   const std::string text = w[0].get<std::string>();
   CHECK(text.find("73 %") != std::string::npos);
-  CHECK(text.find("contact.fixed_point_passes") != std::string::npos);
+  CHECK(text.find("time.fixed_point_passes") != std::string::npos);
   CHECK(text.find("newton_iterations") == std::string::npos);
   // With Newton truncated in most steps the warning names the iteration cap as well.
   nlohmann::json truncated = averages_with_reversals(0.73);
   truncated["newton/unconverged_fraction"] = {{"mean", 1.0}, {"error", 0.0}};
   const nlohmann::json wt = run_warnings(truncated);
   REQUIRE(wt.size() == 1);
-  CHECK(wt[0].get<std::string>().find("contact.newton_iterations") != std::string::npos);
+  CHECK(wt[0].get<std::string>().find("time.newton_iterations") != std::string::npos);
   // No steady-state sample (a run stopped before steady_from) and older summaries without the series.
   CHECK(run_warnings(averages_with_reversals(std::nan(""))).empty());
   CHECK(run_warnings(nlohmann::json::object()).empty());
@@ -48,7 +52,7 @@ TEST_CASE("a run that redoes its steps more than once per step on average is war
   const std::string text = w[0].get<std::string>();
   CHECK(text.find("4.0 times") != std::string::npos);
   CHECK(text.find("time.retry_failed_steps") != std::string::npos);
-  CHECK(text.find("contact.newton_iterations") != std::string::npos);
+  CHECK(text.find("time.newton_iterations") != std::string::npos);
 }
 
 TEST_CASE("the worst overlap is the largest per-step overlap, kept with its strain across a checkpoint",
@@ -57,11 +61,11 @@ TEST_CASE("the worst overlap is the largest per-step overlap, kept with its stra
   // pressed by a load that rises to 200 and falls again, so that the worst overlap lies inside the run,
   // not at its end.
   Scene scene;
-  scene.lubrication = LubricationSection{};
-  ContactSection contact;
+  scene.interactions.set("lubrication", LubricationParameters{});
+  AsperityContactParameters contact;
   contact.kn = 1.0;
   contact.friction = FrictionLaw::none;
-  scene.contact = contact;
+  scene.interactions.set("contact", contact);
   scene.time.dt = 0.01;
   Configuration c;
   c.box = Vec3(40, 40, 40);

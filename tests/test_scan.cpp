@@ -20,6 +20,10 @@
 #include <thread>
 #include <vector>
 
+#include "engine/interactions.hpp"
+#include "physics/lubrication.hpp"
+#include "physics/repulsion.hpp"
+#include "physics/van_der_waals_attraction.hpp"
 #include "io/h5md_writer.hpp"
 #include "io/scan_file.hpp"
 #include "io/xdmf_writer.hpp"
@@ -340,7 +344,7 @@ flow.strain = 2.0
   REQUIRE(scenes.size() == 8);
   CHECK(scenes[7].flow.shear_rate == 1000.0);
   CHECK(scenes[7].flow.strain == 2.0);
-  CHECK(scenes[7].contact->friction == FrictionLaw::log_decay);
+  CHECK(contact_section(scenes[7])->friction == FrictionLaw::log_decay);
   CHECK(scenes[7].output.directory == s.points[7].directory);
 }
 

@@ -11,6 +11,10 @@
 #include <tuple>
 #include <vector>
 
+#include "engine/interactions.hpp"
+#include "physics/lubrication.hpp"
+#include "physics/repulsion.hpp"
+#include "physics/van_der_waals_attraction.hpp"
 #include "io/scene_reader.hpp"
 
 namespace fs = std::filesystem;
@@ -30,16 +34,18 @@ auto tie(const ParticlesSection& s) {
                   s.checkpoint);
 }
 auto tie(const FlowSection& s) { return std::tie(s.shear_rate, s.strain, s.steady_from); }
-auto tie(const TimeSection& s) { return std::tie(s.scheme, s.max_displacement, s.dt, s.retry_failed_steps, s.max_steps); }
-auto tie(const LubricationSection& s) { return std::tie(s.regularization, s.cutoff); }
-auto tie(const ExponentialRepulsionSection& s) {
+auto tie(const TimeSection& s) {
+  return std::tie(s.scheme, s.max_displacement, s.dt, s.retry_failed_steps, s.max_steps, s.sliding,
+                  s.fixed_point_passes, s.newton_iterations, s.newton_tolerance, s.newton_geometry, s.newton_damping);
+}
+auto tie(const LubricationParameters& s) { return std::tie(s.regularization, s.cutoff); }
+auto tie(const ExponentialRepulsionParameters& s) {
   return std::tie(s.force, s.length, s.onset, s.range, s.derjaguin);
 }
-auto tie(const VanDerWaalsSection& s) { return std::tie(s.strength, s.epsilon, s.offset, s.range); }
-auto tie(const ContactSection& s) {
+auto tie(const VanDerWaalsParameters& s) { return std::tie(s.strength, s.epsilon, s.offset, s.range); }
+auto tie(const AsperityContactParameters& s) {
   return std::tie(s.normal, s.kn, s.asperity_height, s.delta_c, s.kt, s.friction, s.mu, s.mu_min, s.mu_max,
-                  s.log_a, s.log_b, s.sliding, s.fixed_point_passes, s.newton_iterations, s.newton_tolerance,
-                  s.newton_geometry, s.newton_damping);
+                  s.log_a, s.log_b);
 }
 auto tie(const SolverSection& s) {
   return std::tie(s.backend, s.ordering, s.supernodal, s.threads, s.residual_limit);
@@ -52,9 +58,12 @@ template <class S>
 bool same(const S& a, const S& b) {
   return tie(a) == tie(b);
 }
+// An interaction section of two scenes: both off, or both on with the same values.
 template <class S>
-bool same(const std::optional<S>& a, const std::optional<S>& b) {
-  return a.has_value() == b.has_value() && (!a || same(*a, *b));
+bool same_section(const Scene& a, const Scene& b, const std::string& name) {
+  const S* x = a.interactions.find<S>(name);
+  const S* y = b.interactions.find<S>(name);
+  return (x == nullptr) == (y == nullptr) && (!x || same(*x, *y));
 }
 
 void require_same_values(const Scene& a, const Scene& b) {
@@ -65,11 +74,11 @@ void require_same_values(const Scene& a, const Scene& b) {
   CHECK(same(a.solver, b.solver));
   CHECK(same(a.output, b.output));
   CHECK(same(a.stress, b.stress));
-  CHECK(same(a.lubrication, b.lubrication));
-  CHECK(same(a.repulsion, b.repulsion));
-  CHECK(same(a.nondlvo, b.nondlvo));
-  CHECK(same(a.vdw, b.vdw));
-  CHECK(same(a.contact, b.contact));
+  CHECK(same_section<LubricationParameters>(a, b, "lubrication"));
+  CHECK(same_section<ExponentialRepulsionParameters>(a, b, "repulsion"));
+  CHECK(same_section<ExponentialRepulsionParameters>(a, b, "nondlvo"));
+  CHECK(same_section<VanDerWaalsParameters>(a, b, "vdw"));
+  CHECK(same_section<AsperityContactParameters>(a, b, "contact"));
 }
 
 void require_round_trip(const Scene& scene) {
@@ -122,34 +131,34 @@ TEST_CASE("the good scene parses with the values it states", "[scene]") {
   CHECK(s.output.sample_every == 0.02);
   CHECK(s.output.snapshot_every == 0.5);
 
-  REQUIRE(s.lubrication);
-  CHECK(s.lubrication->regularization == 1e-3);
-  CHECK(s.lubrication->cutoff == 0.5);
+  REQUIRE(s.interactions.has("lubrication"));
+  CHECK(s.interactions.find<LubricationParameters>("lubrication")->regularization == 1e-3);
+  CHECK(s.interactions.find<LubricationParameters>("lubrication")->cutoff == 0.5);
 
-  REQUIRE(s.repulsion);
-  CHECK(s.repulsion->force == 1.0);
-  CHECK(s.repulsion->length == 0.05);
-  CHECK(s.repulsion->onset == 0.02);
-  CHECK(s.repulsion->range == Approx(0.52));  // onset + 10 length
-  CHECK_FALSE(s.repulsion->derjaguin);
+  REQUIRE(s.interactions.has("repulsion"));
+  CHECK(s.interactions.find<ExponentialRepulsionParameters>("repulsion")->force == 1.0);
+  CHECK(s.interactions.find<ExponentialRepulsionParameters>("repulsion")->length == 0.05);
+  CHECK(s.interactions.find<ExponentialRepulsionParameters>("repulsion")->onset == 0.02);
+  CHECK(s.interactions.find<ExponentialRepulsionParameters>("repulsion")->range == Approx(0.52));  // onset + 10 length
+  CHECK_FALSE(s.interactions.find<ExponentialRepulsionParameters>("repulsion")->derjaguin);
 
-  REQUIRE(s.nondlvo);
-  CHECK(s.nondlvo->force == 20.0);
-  CHECK(s.nondlvo->length == 1e-3);
-  CHECK(s.nondlvo->onset == 0.01);
-  CHECK(s.nondlvo->range == 0.02);
+  REQUIRE(s.interactions.has("nondlvo"));
+  CHECK(s.interactions.find<ExponentialRepulsionParameters>("nondlvo")->force == 20.0);
+  CHECK(s.interactions.find<ExponentialRepulsionParameters>("nondlvo")->length == 1e-3);
+  CHECK(s.interactions.find<ExponentialRepulsionParameters>("nondlvo")->onset == 0.01);
+  CHECK(s.interactions.find<ExponentialRepulsionParameters>("nondlvo")->range == 0.02);
 
-  REQUIRE(s.contact);
-  CHECK(s.contact->normal == NormalLaw::hertz);
-  CHECK(s.contact->kn == 2000.0);
-  CHECK(s.contact->delta_c == Approx(5e-4));
-  CHECK(s.contact->kt == 0.0);  // default: k_n / δ_c, computed by the contact law
-  CHECK(s.contact->friction == FrictionLaw::brizmer);
-  CHECK(s.contact->mu_min == 0.0);
-  CHECK(s.contact->mu_max == 0.8);
-  CHECK(s.contact->fixed_point_passes == 2);
+  REQUIRE(contact_section(s));
+  CHECK(contact_section(s)->normal == NormalLaw::hertz);
+  CHECK(contact_section(s)->kn == 2000.0);
+  CHECK(contact_section(s)->delta_c == Approx(5e-4));
+  CHECK(contact_section(s)->kt == 0.0);  // default: k_n / δ_c, computed by the contact law
+  CHECK(contact_section(s)->friction == FrictionLaw::brizmer);
+  CHECK(contact_section(s)->mu_min == 0.0);
+  CHECK(contact_section(s)->mu_max == 0.8);
+  CHECK(s.time.fixed_point_passes == 2);
 
-  CHECK_FALSE(s.vdw);  // named with enabled = false
+  CHECK_FALSE(s.interactions.has("vdw"));  // named with enabled = false
 }
 
 TEST_CASE("omitted sections and keys take the documented defaults", "[scene]") {
@@ -163,34 +172,34 @@ TEST_CASE("omitted sections and keys take the documented defaults", "[scene]") {
   CHECK(same(s.solver, d.solver));
   CHECK(same(s.output, d.output));
   CHECK(same(s.stress, d.stress));
-  CHECK_FALSE(s.lubrication);
-  CHECK_FALSE(s.repulsion);
-  CHECK_FALSE(s.nondlvo);
-  CHECK_FALSE(s.vdw);
-  CHECK_FALSE(s.contact);
+  CHECK_FALSE(s.interactions.has("lubrication"));
+  CHECK_FALSE(s.interactions.has("repulsion"));
+  CHECK_FALSE(s.interactions.has("nondlvo"));
+  CHECK_FALSE(s.interactions.has("vdw"));
+  CHECK_FALSE(contact_section(s));
 
   SECTION("an empty interaction section enables it with its defaults") {
     const Scene e = parse_scene("[particles]\ncount = 314\n[lubrication]\n[repulsion]\n[nondlvo]\n[vdw]\n[contact]\n",
                                 "empty_sections.toml");
-    REQUIRE(e.lubrication);
-    CHECK(same(*e.lubrication, LubricationSection{}));
-    REQUIRE(e.repulsion);
-    CHECK(e.repulsion->force == 1.0);
-    CHECK(e.repulsion->length == 0.04);
-    CHECK(e.repulsion->onset == 0.02);
-    CHECK(e.repulsion->range == Approx(0.42));
-    REQUIRE(e.nondlvo);
-    CHECK(e.nondlvo->force == 10.0);
-    CHECK(e.nondlvo->length == 1e-3);
-    CHECK(e.nondlvo->onset == 0.01);
-    CHECK(e.nondlvo->range == 0.02);
-    REQUIRE(e.vdw);
-    CHECK(same(*e.vdw, VanDerWaalsSection{}));
-    REQUIRE(e.contact);
-    CHECK(e.contact->delta_c == Approx(0.05 * 0.01));
-    CHECK(e.contact->kt == 0.0);
-    CHECK(e.contact->friction == FrictionLaw::log_decay);
-    CHECK(e.contact->log_a == Approx(1.0 / 3.0));
+    REQUIRE(e.interactions.has("lubrication"));
+    CHECK(same(*e.interactions.find<LubricationParameters>("lubrication"), LubricationParameters{}));
+    REQUIRE(e.interactions.has("repulsion"));
+    CHECK(e.interactions.find<ExponentialRepulsionParameters>("repulsion")->force == 1.0);
+    CHECK(e.interactions.find<ExponentialRepulsionParameters>("repulsion")->length == 0.04);
+    CHECK(e.interactions.find<ExponentialRepulsionParameters>("repulsion")->onset == 0.02);
+    CHECK(e.interactions.find<ExponentialRepulsionParameters>("repulsion")->range == Approx(0.42));
+    REQUIRE(e.interactions.has("nondlvo"));
+    CHECK(e.interactions.find<ExponentialRepulsionParameters>("nondlvo")->force == 10.0);
+    CHECK(e.interactions.find<ExponentialRepulsionParameters>("nondlvo")->length == 1e-3);
+    CHECK(e.interactions.find<ExponentialRepulsionParameters>("nondlvo")->onset == 0.01);
+    CHECK(e.interactions.find<ExponentialRepulsionParameters>("nondlvo")->range == 0.02);
+    REQUIRE(e.interactions.has("vdw"));
+    CHECK(same(*e.interactions.find<VanDerWaalsParameters>("vdw"), VanDerWaalsParameters{}));
+    REQUIRE(contact_section(e));
+    CHECK(contact_section(e)->delta_c == Approx(0.05 * 0.01));
+    CHECK(contact_section(e)->kt == 0.0);
+    CHECK(contact_section(e)->friction == FrictionLaw::log_decay);
+    CHECK(contact_section(e)->log_a == Approx(1.0 / 3.0));
   }
 
   SECTION("radii without volume_shares get equal shares") {
@@ -201,9 +210,9 @@ TEST_CASE("omitted sections and keys take the documented defaults", "[scene]") {
 
   SECTION("smooth spheres: delta_c given directly") {
     const Scene e = parse_scene("[particles]\ncount = 30\n[contact]\nasperity_height = 0\ndelta_c = 1e-4\n", "smooth.toml");
-    REQUIRE(e.contact);
-    CHECK(e.contact->asperity_height == 0.0);
-    CHECK(e.contact->delta_c == 1e-4);
+    REQUIRE(contact_section(e));
+    CHECK(contact_section(e)->asperity_height == 0.0);
+    CHECK(contact_section(e)->delta_c == 1e-4);
   }
 }
 
@@ -228,8 +237,8 @@ TEST_CASE("the resolved scene reads back to the identical scene", "[scene]") {
         "cases/awkward.toml");
     CHECK(s.particles.configuration == (fs::absolute("cases") / "start.xyz").lexically_normal().string());
     CHECK(s.output.directory == "runs/with \"quotes\"\tand tab");
-    REQUIRE(s.contact);
-    CHECK(s.contact->kt == 123.456);
+    REQUIRE(contact_section(s));
+    CHECK(contact_section(s)->kt == 123.456);
     require_round_trip(s);
   }
 }
@@ -260,13 +269,13 @@ TEST_CASE("overrides change values and enable sections", "[scene]") {
   }
   SECTION("naming a key enables an interaction; enabled=false disables one") {
     const Scene s = read_scene(kGood, {"vdw.enabled=true", "contact.enabled=false"});
-    REQUIRE(s.vdw);
-    CHECK(s.vdw->strength == 2e-3);
-    CHECK_FALSE(s.contact);
+    REQUIRE(s.interactions.has("vdw"));
+    CHECK(s.interactions.find<VanDerWaalsParameters>("vdw")->strength == 2e-3);
+    CHECK_FALSE(contact_section(s));
     const Scene m = parse_scene("[particles]\ncount = 314\n", "x.toml", {"nondlvo.force=5"});
-    REQUIRE(m.nondlvo);
-    CHECK(m.nondlvo->force == 5.0);
-    CHECK(m.nondlvo->range == 0.02);
+    REQUIRE(m.interactions.has("nondlvo"));
+    CHECK(m.interactions.find<ExponentialRepulsionParameters>("nondlvo")->force == 5.0);
+    CHECK(m.interactions.find<ExponentialRepulsionParameters>("nondlvo")->range == 0.02);
   }
   SECTION("an override value is validated like a file value") {
     const std::string msg = message_of([] { read_scene(kGood, {"flow.shear_rate=-1"}); });
@@ -274,10 +283,28 @@ TEST_CASE("overrides change values and enable sections", "[scene]") {
                         Contains("override 'flow.shear_rate=-1'") && Contains("must be > 0"));
     const std::string bad_choice = message_of([] { read_scene(kGood, {"solver.ordering=colamd"}); });
     CHECK_THAT(bad_choice, Contains("solver.ordering = \"colamd\"") && Contains("\"amd\", \"metis\""));
-    const std::string bad_geometry = message_of([] { read_scene(kGood, {"contact.newton_geometry=curved"}); });
-    CHECK_THAT(bad_geometry, Contains("contact.newton_geometry = \"curved\"") && Contains("\"linear\", \"exact\""));
-    const std::string bad_damping = message_of([] { read_scene(kGood, {"contact.newton_damping=armijo"}); });
-    CHECK_THAT(bad_damping, Contains("contact.newton_damping = \"armijo\"") && Contains("\"halving\", \"line_search\""));
+    const std::string bad_geometry = message_of([] { read_scene(kGood, {"time.newton_geometry=curved"}); });
+    CHECK_THAT(bad_geometry, Contains("time.newton_geometry = \"curved\"") && Contains("\"linear\", \"exact\""));
+    const std::string bad_damping = message_of([] { read_scene(kGood, {"time.newton_damping=armijo"}); });
+    CHECK_THAT(bad_damping, Contains("time.newton_damping = \"armijo\"") && Contains("\"halving\", \"line_search\""));
+  }
+}
+
+TEST_CASE("a step setting written under [contact], where it used to be, is refused naming its key in [time]", "[scene]") {
+  for (const auto& [old_key, new_key] : std::vector<std::pair<std::string, std::string>>{
+           {"contact.newton_iterations", "time.newton_iterations"},
+           {"contact.fixed_point_passes", "time.fixed_point_passes"},
+           {"contact.sliding", "time.sliding"},
+           {"contact.step", "time.contact_step"},
+           {"contact.consistent_jacobian", "time.consistent_jacobian"}}) {
+    INFO(old_key);
+    const std::string from_override = message_of([&] { read_scene(kGood, {old_key + "=2"}); });
+    CHECK_THAT(from_override, Contains(old_key) && Contains("write it as " + new_key) && Contains("override"));
+    const std::string key = old_key.substr(old_key.find('.') + 1);
+    const std::string from_file = message_of([&] {
+      parse_scene("[particles]\ncount = 10\n[contact]\n" + key + " = 1\n", "old.toml");
+    });
+    CHECK_THAT(from_file, Contains("old.toml") && Contains(old_key) && Contains(new_key));
   }
 }
 

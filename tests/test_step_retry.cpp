@@ -4,6 +4,10 @@
 
 #include <cmath>
 
+#include "engine/interactions.hpp"
+#include "physics/lubrication.hpp"
+#include "physics/repulsion.hpp"
+#include "physics/van_der_waals_attraction.hpp"
 #include "engine/simulation.hpp"
 #include "test_support.hpp"
 
@@ -22,7 +26,7 @@ struct FreeSphereStep {
 
 FreeSphereStep pull_free_sphere(double force, bool retry) {
   Scene scene;
-  scene.lubrication = LubricationSection{};
+  scene.interactions.set("lubrication", LubricationParameters{});
   scene.time.dt = 1.0;
   scene.time.retry_failed_steps = retry;
   Simulation sim(scene, two_spheres(20.0));
@@ -61,14 +65,14 @@ TEST_CASE("a step past the divergence limit is halved until it moves at most hal
 // exactly the half step: converged, with the balanced force equal to the law at the end positions.
 TEST_CASE("a step whose Newton ran out is redone as the converged half step", "[step][retry][newton]") {
   Scene scene = contact_scene(FrictionLaw::none);
-  scene.contact->kn = 1e5;
-  scene.contact->newton_tolerance = 1e-12;
-  scene.contact->newton_geometry = NewtonGeometry::exact;
+  contact_section(scene)->kn = 1e5;
+  scene.time.newton_tolerance = 1e-12;
+  scene.time.newton_geometry = NewtonGeometry::exact;
   const double dt = 1e-3, load = 10.0, shear = 5.0;
   auto one_step = [&](double step, int cap, bool retry) {
     scene.time.dt = step;
     scene.time.retry_failed_steps = retry;
-    scene.contact->newton_iterations = cap;
+    scene.time.newton_iterations = cap;
     return testing::slide_contact_one_step(scene, load, shear);
   };
   using Outcome = testing::SlidContactStep;

@@ -2,6 +2,10 @@
 // stress equals the target every step, and a steady state reproduces the rate-controlled flow curve.
 #include <catch2/catch.hpp>
 
+#include "engine/interactions.hpp"
+#include "physics/lubrication.hpp"
+#include "physics/repulsion.hpp"
+#include "physics/van_der_waals_attraction.hpp"
 #include "engine/block_average.hpp"
 #include "engine/simulation.hpp"
 #include "test_support.hpp"
@@ -76,11 +80,11 @@ TEST_CASE("stress control with exact Newton: no line search, the target stress e
   Scene scene = base_scene();
   scene.flow.control = FlowControl::stress;
   scene.flow.stress = 50.0;
-  scene.contact = ContactSection{};
-  scene.contact->newton_geometry = NewtonGeometry::exact;
-  scene.contact->newton_iterations = 40;
-  scene.contact->newton_tolerance = 1e-4;
-  REQUIRE(scene.contact->newton_damping == NewtonDamping::line_search);
+  scene.interactions.set("contact", AsperityContactParameters{});
+  scene.time.newton_geometry = NewtonGeometry::exact;
+  scene.time.newton_iterations = 40;
+  scene.time.newton_tolerance = 1e-4;
+  REQUIRE(scene.time.newton_damping == NewtonDamping::line_search);
   Simulation sim(scene, small_suspension());
   int newton = 0;
   for (int k = 0; k < 50; ++k) {

@@ -27,8 +27,8 @@ inline Vec3 random_unit(std::mt19937_64& rng) {
 // A scene with lubrication and DLVO repulsion at their defaults.
 inline Scene lubrication_repulsion_scene() {
   Scene s;
-  s.lubrication = LubricationSection{};
-  s.repulsion = ExponentialRepulsionSection{};
+  s.interactions.set("lubrication", LubricationParameters{});
+  s.interactions.set("repulsion", ExponentialRepulsionParameters{});
   return s;
 }
 
@@ -117,10 +117,10 @@ struct AssembledSystem {
 // Lubrication and an asperity contact with friction law `law`.
 inline Scene contact_scene(FrictionLaw law, double mu = 0.5) {
   Scene s;
-  s.lubrication = LubricationSection{};
-  s.contact = ContactSection{};
-  s.contact->friction = law;
-  s.contact->mu = mu;
+  s.interactions.set("lubrication", LubricationParameters{});
+  s.interactions.set("contact", AsperityContactParameters{});
+  contact_section(s)->friction = law;
+  contact_section(s)->mu = mu;
   return s;
 }
 
@@ -163,9 +163,9 @@ struct SlidContactStep {
 };
 
 inline SlidContactStep slide_contact_one_step(const Scene& scene, double load, double shear) {
-  const NormalContactParameters hertz{NormalLawKind::hertz, scene.contact->kn, scene.contact->delta_c};
-  const double delta_eq = scene.contact->delta_c * std::pow(load / scene.contact->kn, 2.0 / 3.0);
-  Simulation sim(scene, two_spheres(scene.contact->asperity_height - delta_eq));
+  const NormalContactParameters hertz{NormalLaw::hertz, contact_section(scene)->kn, contact_section(scene)->delta_c};
+  const double delta_eq = contact_section(scene)->delta_c * std::pow(load / contact_section(scene)->kn, 2.0 / 3.0);
+  Simulation sim(scene, two_spheres(contact_section(scene)->asperity_height - delta_eq));
   sim.set_shear_rate(0.0);
   Eigen::VectorXd push = Eigen::VectorXd::Zero(12);
   push.segment<3>(0) = Vec3(load, -shear, 0);
@@ -179,7 +179,7 @@ inline SlidContactStep slide_contact_one_step(const Scene& scene, double load, d
   const Vector12 f =
       sim.assembler().end_of_step_force(contact_index(sim), 0, sim.velocity(), Assembler::ForcePart::normal);
   out.balanced = f.segment<3>(6).dot(d.normalized());
-  out.at_positions = normal_contact_force(scene.contact->asperity_height - (d.norm() - 2.0), hertz).force;
+  out.at_positions = normal_contact_force(contact_section(scene)->asperity_height - (d.norm() - 2.0), hertz).force;
   out.slid = std::abs(d.y());
   out.misalignment = f.segment<3>(6).normalized().cross(d.normalized()).norm();
   return out;
