@@ -18,7 +18,7 @@ namespace {
 // 4: the recorder also carries the worst overlap of the run and of the open interval.
 // 5: a CRC-32 of every byte before it ends the file, so that a damaged checkpoint is refused, not resumed.
 const std::string kMagicPrefix = "STRIBECK-CHECKPOINT-";
-const std::string kMagic = kMagicPrefix + "5";
+const std::string kMagic = kMagicPrefix + "6";
 using Checksum = std::uint32_t;
 
 // zlib reads a null buffer as a request for the initial value, and an empty container's data() may be null.

@@ -56,7 +56,11 @@ enum class ConsistentJacobian { full, spd };
 struct TimeSection {
   Scheme scheme = Scheme::implicit;
   double max_displacement = 1e-3;  // largest |V'| dt per step, in a (docs/model.md §5.8)
-  double dt = 0.0;                 // fixed step; 0 = adaptive from max_displacement
+  double dt = 0.0;                 // fixed step; 0 = adaptive from max_displacement, or from tolerance
+  // > 0: error-controlled steps, the local error estimate of each step held below tolerance × dt, i.e. positions
+  // drift from the exact trajectory by at most about `tolerance` a per unit time 1/γ0 (docs/model.md §5.13).
+  // 0: steps from max_displacement.
+  double tolerance = 0.0;
   // Redo a failed step (Newton out of iterations, linear solve failed, a particle past the divergence limit)
   // from its start at half the step, at most Simulation::kMaxRetries times.
   bool retry_failed_steps = false;

@@ -70,7 +70,12 @@ double Simulation::divergent_displacement() const {
 
 double Simulation::choose_dt() const {
   if (scene_.time.dt > 0) return scene_.time.dt;
-  return scene_.time.max_displacement / fastest_velocity();
+  // Nothing moving yet and no shear (a pair released from rest): the unit velocity a γ0 sets the first try,
+  // which shorten_step redoes at the size the solved motion calls for.
+  const double speed = fastest_velocity();
+  const double bound = displacement_bound() / (speed > 0 ? speed : 1.0);
+  if (scene_.time.tolerance > 0 && controlled_dt_ > 0) return std::min(controlled_dt_, bound);
+  return bound;
 }
 
 void Simulation::rebuild_if_needed(StepReport& report) {
@@ -234,7 +239,7 @@ double Simulation::newton_step_length(const Eigen::VectorXd& iterate, StepReport
 // could not solve is redone at a quarter of the step: dt scales the coupling.
 bool Simulation::shorten_step(StepReport& report) {
   if (scene_.time.dt > 0 || report.retries >= kMaxRetries) return false;
-  double wanted = scene_.time.max_displacement / fastest_velocity();
+  double wanted = displacement_bound() / fastest_velocity();
   if (!report.solve.converged)
     wanted = std::min(wanted, 0.25 * report.dt);
   else if (report.dt <= kRetryFactor * wanted)
@@ -320,6 +325,15 @@ StepReport Simulation::step() {
   params.implicit = scene_.time.scheme == Scheme::implicit;
   params.implicit_sliding = scene_.time.sliding == SlidingScheme::implicit_normal_force;
   const Eigen::VectorXd* external = external_.size() ? &external_ : nullptr;
+  if (scene_.time.tolerance > 0 && scene_.time.dt == 0 && controlled_dt_ == 0) {
+    // The error controller's first step needs the velocity of the start state: the solve at dt = 0.
+    AssemblyParameters instant = params;
+    instant.dt = 0;
+    assembler_->assemble(instant, a_, velocity_, external);
+    solve_into(report);
+    previous_velocity_ = velocity_;
+    report.dt = params.dt = choose_dt();
+  }
   assembler_->assemble(params, a_, velocity_, external);
   seconds_.assembly += seconds_since(t0);
   if (!params.implicit && !scene_.time.explicit_past_limit) {
@@ -340,7 +354,7 @@ StepReport Simulation::step() {
   };
   for (;;) {
     if (consistent()) {
-      if (consistent_step(report, external)) break;
+      if (consistent_step(report, external) && !reject_for_error(report)) break;
       params.dt = report.dt;
       t0 = Clock::now();
       assembler_->assemble(params, a_, velocity_, external);
@@ -358,7 +372,7 @@ StepReport Simulation::step() {
       ++report.fixed_point_passes;
       accepted = solve_checked();
     }
-    if (accepted) break;
+    if (accepted && !reject_for_error(report)) break;
     params.dt = report.dt;
     t0 = Clock::now();
     assembler_->assemble(params, a_, velocity_, external);
@@ -384,6 +398,7 @@ void Simulation::save(ArchiveWriter& out) const {
   out.put(shear_rate_);
   out.put(std::int64_t(step_));
   out.put(std::int64_t(analyses_));
+  out.put(controlled_dt_);
   neighbours_->save(out);
   assembler_->save_histories(out);
 }
@@ -399,6 +414,7 @@ void Simulation::restore(ArchiveReader& in) {
   shear_rate_ = in.get_double();
   step_ = in.get_int();
   analyses_ = in.get_int();
+  controlled_dt_ = in.get_double();
   neighbours_->restore(in);
   assembler_->set_pairs(static_cast<int>(x_.size()), neighbours_->pairs(), true);
   assembler_->restore_histories(in);

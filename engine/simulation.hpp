@@ -49,6 +49,10 @@ struct StepReport {
   // time.contact_step = "consistent" (docs/model.md §5.12): the convergence measure of every Newton iterate, the last
   // being that of the step kept (the full residual as a velocity, relative to the velocity scale).
   std::vector<double> newton_residuals;
+  // time.tolerance > 0 (docs/model.md §5.13): the step's local error estimate over its allowance τ dt, and
+  // how often the step was redone because it exceeded kErrorRejectRatio.
+  double error_ratio = 0;
+  int error_rejections = 0;
 };
 
 class Simulation {
@@ -70,6 +74,14 @@ class Simulation {
   static constexpr int kGmresRestart = 100;
   // Newton iterations of the consistent step when time.newton_iterations is 0.
   static constexpr int kConsistentIterations = 40;
+  // Error-controlled steps (docs/model.md §5.13): a step whose error exceeds its allowance by this factor is
+  // redone; the next step aims at kErrorSafety of the allowance, growing at most kErrorGrowth-fold per step.
+  static constexpr double kErrorRejectRatio = 2.0;
+  static constexpr double kErrorSafety = 0.9;
+  static constexpr double kErrorGrowth = 2.0;
+  static constexpr double kErrorShrink = 0.2;
+  // With error control the displacement per step is bounded only by this fraction of the smallest radius.
+  static constexpr double kControlledDisplacement = 0.25;
 
   const LeesEdwardsBox& box() const { return box_; }
   const std::vector<Vec3>& positions() const { return x_; }
@@ -139,6 +151,13 @@ class Simulation {
   double consistent_velocity_scale(const Eigen::VectorXd& velocity) const;
   void move(double dt);
   double velocity_correlation() const;
+  // time.tolerance (engine/step_error_control.cpp): the local error of the step just solved over τ dt, and
+  // whether it is to be redone (report.dt shortened); otherwise the next step's dt is set from it.
+  double step_error_ratio() const;
+  bool reject_for_error(StepReport& report);
+  // The displacement one step may carry before the step is shortened: time.max_displacement, or with error
+  // control kControlledDisplacement of the smallest radius.
+  double displacement_bound() const;
 
   Scene scene_;
   LeesEdwardsBox box_;
@@ -146,6 +165,7 @@ class Simulation {
   std::vector<double> a_;
   Eigen::VectorXd velocity_, previous_velocity_;
   double strain_ = 0, time_ = 0, shear_rate_ = 0;
+  double controlled_dt_ = 0;  // time.tolerance: the next step's dt (0: none yet, take the displacement rule)
   long step_ = 0;
   long analyses_ = 0;
   std::vector<InteractionPtr> components_;

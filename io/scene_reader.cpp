@@ -656,6 +656,7 @@ Schema<TimeSection> time_schema() {
       choice("scheme", &T::scheme, {{"implicit", Scheme::implicit}, {"explicit", Scheme::explicit_}}),
       real("max_displacement", &T::max_displacement, between(0, true, 0.5, false)),
       real("dt", &T::dt, at_least(0)),
+      real("tolerance", &T::tolerance, at_least(0)),
       flag("retry_failed_steps", &T::retry_failed_steps),
       flag("explicit_past_limit", &T::explicit_past_limit),
       integer("max_steps", &T::max_steps, 1),
