@@ -174,7 +174,10 @@ void PetscSolver::Impl::configure_ksp() {
                                " ranks needs PETSc with MUMPS, which this one lacks");
     check(PCFactorSetMatSolverType(pc, package), "PCFactorSetMatSolverType");
   }
-  check(KSPSetTolerances(ksp, options.rtol, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT), "KSPSetTolerances");
+  // No divergence tolerance: near an equilibrium the right-hand side is tiny against the warm start's residual,
+  // which PETSc's default (|r| > 10⁵ |b|) reads as divergence before the first iteration. The run checks the
+  // residual of every solve itself (solver.residual_limit).
+  check(KSPSetTolerances(ksp, options.rtol, PETSC_DEFAULT, PETSC_MAX_REAL, PETSC_DEFAULT), "KSPSetTolerances");
   if (options.estimate_extremes) check(KSPSetComputeSingularValues(ksp, PETSC_TRUE), "KSPSetComputeSingularValues");
   check(KSPSetFromOptions(ksp), "in the PETSc options (solver.petsc_options, --petsc-options, or after --)");
 

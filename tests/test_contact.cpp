@@ -8,6 +8,7 @@
 #include "physics/van_der_waals_attraction.hpp"
 #include "physics/asperity_contact.hpp"
 #include "physics/contact_laws.hpp"
+#include "both_backends.hpp"
 #include "test_support.hpp"
 
 using namespace stribeck;
@@ -47,10 +48,14 @@ TEST_CASE("Hertz deformation under a growing load is (F/k_n)^{2/3} δ_c", "[cont
   }
 }
 
-TEST_CASE("a driven contact sticks below μF_n and slides above it with |F_t| capped at μF_n", "[contact][friction]") {
+TEST_CASE("a driven contact sticks below μF_n and slides above it with |F_t| capped at μF_n",
+          "[contact][friction][petsc]") {
+  const SolverBackend backend = STRIBECK_BACKEND();
+  INFO(testing::backend_name(backend));
   const double normal_load = 10.0, mu = 0.5;
   for (double tangential_load : {3.0, 8.0}) {
     Scene scene = contact_scene(FrictionLaw::constant, mu);
+    testing::use_backend(scene, backend);
     scene.time.dt = 1e-3;
     Simulation sim(scene, two_spheres(0.005));
     sim.set_shear_rate(0.0);
@@ -208,11 +213,15 @@ TEST_CASE("a contact across the Lees–Edwards boundary accumulates the same ξ_
   CHECK((a->spring - b->spring).norm() <= 1e-8 * a->spring.norm());
 }
 
-TEST_CASE("pressed into the non-DLVO barrier or into Hertz contact at 100x the explicit limit", "[contact][implicit]") {
+TEST_CASE("pressed into the non-DLVO barrier or into Hertz contact at 100x the explicit limit",
+          "[contact][implicit][petsc]") {
+  const SolverBackend backend = STRIBECK_BACKEND();
+  INFO(testing::backend_name(backend));
   SECTION("non-DLVO barrier") {
     Scene scene;
     scene.interactions.set("lubrication", LubricationParameters{});
     scene.interactions.set("nondlvo", ExponentialRepulsionParameters{10.0, 1e-3, 0.01, 0.02, false});
+    testing::use_backend(scene, backend);
     const double load = 5.0;
     const double h_eq = 0.01 + 1e-3 * std::log(10.0 / load);
     const double dt = 100 * testing::explicit_limit(h_eq, load / 1e-3);
@@ -226,6 +235,7 @@ TEST_CASE("pressed into the non-DLVO barrier or into Hertz contact at 100x the e
   }
   SECTION("Hertz contact") {
     Scene scene = contact_scene(FrictionLaw::none);
+    testing::use_backend(scene, backend);
     const double load = 50.0;
     const double delta = 5e-4 * std::pow(load / 1000.0, 2.0 / 3.0);
     const double k = 1.5 * 1000.0 / 5e-4 * std::sqrt(delta / 5e-4);

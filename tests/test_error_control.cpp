@@ -7,6 +7,7 @@
 
 #include "engine/simulation.hpp"
 #include "physics/repulsion.hpp"
+#include "both_backends.hpp"
 
 using namespace stribeck;
 
@@ -18,8 +19,9 @@ struct Relaxation {
   int rejections = 0;
 };
 
-Relaxation relax(double tolerance, double end_time) {
+Relaxation relax(double tolerance, double end_time, SolverBackend backend) {
   Scene scene;  // drag only: no lubrication
+  testing::use_backend(scene, backend);
   const ExponentialRepulsionParameters law;  // F0 = 1, ℓ = 0.04, h0 = 0.02
   scene.interactions.set("repulsion", law);
   scene.time.tolerance = tolerance;
@@ -51,11 +53,13 @@ Relaxation relax(double tolerance, double end_time) {
 }  // namespace
 
 TEST_CASE("error-controlled steps: the error at a fixed time follows the tolerance over three decades",
-          "[error-control]") {
+          "[error-control][petsc]") {
+  const SolverBackend backend = STRIBECK_BACKEND();
+  INFO(testing::backend_name(backend));
   const double end_time = 0.05;
   std::vector<double> per_tolerance;
   for (double tolerance : {3e-2, 3e-3, 3e-4, 3e-5}) {
-    const Relaxation r = relax(tolerance, end_time);
+    const Relaxation r = relax(tolerance, end_time, backend);
     INFO("tolerance " << tolerance << ": error " << r.error << ", " << r.steps << " steps, " << r.rejections
                       << " redone");
     // The documented bound (docs/model.md §5.13): every kept step's error estimate is below

@@ -16,6 +16,7 @@
 #include "run/initial_configuration.hpp"
 #include "io/scene_reader.hpp"
 #include "solver/flexible_gmres.hpp"
+#include "both_backends.hpp"
 #include "test_support.hpp"
 
 using namespace stribeck;
@@ -62,7 +63,10 @@ TEST_CASE("flexible GMRES solves SPD + rank-3 non-symmetric where the fixed poin
   }
 }
 
-TEST_CASE("a coupled sliding step balances forces with |F_t| = μ F_n at the end of the step", "[contact][friction][gmres]") {
+TEST_CASE("a coupled sliding step balances forces with |F_t| = μ F_n at the end of the step",
+          "[contact][friction][gmres][petsc]") {
+  const SolverBackend backend = STRIBECK_BACKEND();
+  INFO(testing::backend_name(backend));
   const double mu = 0.5;
   // Newton re-linearisation moves the normal law to the iterate's gap; the coupled Coulomb force must move
   // with it, or |F_t| = μF_n fails after the first iteration.
@@ -75,6 +79,7 @@ TEST_CASE("a coupled sliding step balances forces with |F_t| = μ F_n at the end
                                 Variant{SlidingScheme::explicit_normal_force, 0}}) {
     const SlidingScheme scheme = variant.scheme;
     Scene scene = testing::contact_scene(FrictionLaw::constant, mu);
+    testing::use_backend(scene, backend);
     scene.time.sliding = scheme;
     scene.time.newton_iterations = variant.newton_iterations;
     scene.time.dt = 1e-3;

@@ -17,6 +17,7 @@
 #include "solver/cholmod_solver.hpp"
 #include "solver/petsc_session.hpp"
 #include "solver/petsc_solver.hpp"
+#include "both_backends.hpp"
 #include "test_support.hpp"
 
 using namespace stribeck;
@@ -24,16 +25,9 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-// PETSc (MPI) can start only once per process and only the PETSc tests need it: started by the first of
-// them, finalised when the run ends, so that a test binary running other tests never touches MPI.
-std::unique_ptr<PetscSession>& petsc_session() {
-  static std::unique_ptr<PetscSession> session;
-  return session;
-}
-void ensure_petsc() {
-  // No PETSc signal handlers: Catch2 reports crashes itself.
-  if (!petsc_session()) petsc_session() = std::make_unique<PetscSession>(nullptr, nullptr, false);
-}
+using testing::ensure_petsc;
+using testing::petsc_session;
+
 struct PetscFinalizer : Catch::TestEventListenerBase {
   using TestEventListenerBase::TestEventListenerBase;
   void testRunEnded(const Catch::TestRunStats&) override { petsc_session().reset(); }

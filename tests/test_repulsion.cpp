@@ -10,6 +10,7 @@
 #include "assembly/pair_block.hpp"
 #include "engine/simulation.hpp"
 #include "physics/exponential_repulsion.hpp"
+#include "both_backends.hpp"
 #include "test_support.hpp"
 
 using namespace stribeck;
@@ -35,7 +36,9 @@ TEST_CASE("exponential repulsion: formula, plateau, cut-off and stiffness agains
   CHECK(exponential_repulsion(0.05, 1.0, 1.4, p).force == Approx(2 * 1.4 / 2.4 * std::exp(-0.75)).epsilon(1e-14));
 }
 
-TEST_CASE("two spheres under a load settle at the analytic gap at 100x the explicit limit", "[repulsion][implicit]") {
+TEST_CASE("two spheres under a load settle at the analytic gap at 100x the explicit limit", "[repulsion][implicit][petsc]") {
+  const SolverBackend backend = STRIBECK_BACKEND();
+  INFO(testing::backend_name(backend));
   const double load = 0.3;
   const double h_eq = 0.02 + 0.04 * std::log(1.0 / load);  // F0 exp(-(h-h0)/ℓ) = load
   const double dt_limit = testing::explicit_limit(h_eq, load / 0.04);
@@ -43,7 +46,8 @@ TEST_CASE("two spheres under a load settle at the analytic gap at 100x the expli
 
   // Below the limit the explicit scheme finds the same equilibrium: the limit is where we think it is.
   using testing::press_pair;
-  const Scene scene = testing::lubrication_repulsion_scene();
+  Scene scene = testing::lubrication_repulsion_scene();
+  testing::use_backend(scene, backend);
   const testing::PairRun slow = press_pair(scene, Scheme::explicit_, 0.5 * dt_limit, load, 400);
   REQUIRE_FALSE(slow.diverged);
   CHECK(slow.gap == Approx(h_eq).margin(1e-6));

@@ -10,6 +10,7 @@
 #include "io/scene_reader.hpp"
 #include "physics/lubrication.hpp"
 #include "physics/yukawa_repulsion.hpp"
+#include "both_backends.hpp"
 #include "test_support.hpp"
 
 using namespace stribeck;
@@ -66,7 +67,9 @@ TEST_CASE("[yukawa] is read, resolved and built like the built-in sections, and 
 }
 
 TEST_CASE("two spheres pressed against the Yukawa barrier settle at the analytic gap at 100x the explicit limit",
-          "[yukawa][implicit]") {
+          "[yukawa][implicit][petsc]") {
+  const SolverBackend backend = STRIBECK_BACKEND();
+  INFO(testing::backend_name(backend));
   YukawaParameters p;  // ε = 0.01, λ = 0.05
   const double load = 0.05;
   // F(h) = load by bisection on the monotone law.
@@ -81,6 +84,7 @@ TEST_CASE("two spheres pressed against the Yukawa barrier settle at the analytic
   Scene scene;
   scene.interactions.set("lubrication", LubricationParameters{});
   scene.interactions.set("yukawa", p);
+  testing::use_backend(scene, backend);
   const testing::PairRun implicit = testing::press_pair(scene, Scheme::implicit, 100 * dt_limit, load, 80);
   INFO(implicit.message);
   REQUIRE_FALSE(implicit.diverged);
