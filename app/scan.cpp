@@ -175,6 +175,12 @@ std::vector<Column> table_columns(const ScanFile& scan, const std::vector<Point>
 
   Column& names = text("point");
   for (const Point& p : points) names.texts.push_back(p.spec->name);
+  // The case comes first among the varied columns, as it varies slowest; readers take the columns between
+  // point and status as the varied ones (tools/flow_curve_table.py).
+  if (!scan.cases.empty()) {
+    Column& cases = text("case");
+    for (const Point& p : points) cases.texts.push_back(p.spec->case_name);
+  }
   for (std::size_t k = 0; k < scan.varied_keys.size(); ++k) {
     const ScanColumnKind kind = scan.kinds[k];
     Column& c = cols.emplace_back(kind == ScanColumnKind::integer ? Column::integer
@@ -303,6 +309,10 @@ void write_h5(const std::string& path, const ScanFile& scan, const std::vector<C
   attribute("varied_keys", scan.varied_keys, false);
   attribute("scan_file", {scan.source}, true);
   attribute("base", {scan.base}, true);
+  attribute("output", {scan.output}, true);
+  // What the command line added: with the scan file, all that decides the points' scenes.
+  if (!scan.command_line_set.empty()) attribute("set", scan.command_line_set, false);
+  if (!scan.cases.empty()) attribute("cases", scan.cases, false);
 }
 
 // Through temporary files and renames: a reader, or a crash, never sees half a table.
@@ -516,8 +526,9 @@ std::vector<Point> classify(const ScanFile& scan, const std::vector<Scene>& scen
     pt.summary = *summary;
   }
   if (!mismatched.empty())
-    throw ScanError(scan.source + ": these points were completed with a different scene; delete their " +
-                    "directories to recompute them, or choose another output:" + mismatched);
+    throw ScanError(scan.source + ": these points were completed with a different scene (the scan file's and " +
+                    "any --set decide it); delete their directories to recompute them, or choose another output " +
+                    "(--output):" + mismatched);
   return points;
 }
 
@@ -596,10 +607,16 @@ std::size_t run_points(const ScanFile& scan, std::vector<Point>& points, int job
 
 CLI::App* add_scan_subcommand(CLI::App& app, ScanOptions& options) {
   auto* scan = app.add_subcommand("scan", "run every point of a parameter scan, N at a time, and tabulate them");
-  scan->add_option("scan", options.file, "scan file (TOML): base scene, output, [set], [grid], [zip]")->required();
+  scan->add_option("scan", options.file, "scan file (TOML): base scene, output, [set], [grid], [zip], [[case]]")
+      ->required();
   scan->add_option("--jobs,-j", options.jobs, "points run at once (default: the scan file's jobs)")
       ->check(CLI::Range(1, 1024));
   scan->add_flag("--dry-run", options.dry_run, "list the points and what would run; run nothing");
+  scan->add_option("--set", options.set,
+                   "set a scene key at every point, after the file's [set]: section.key=value (repeatable; not a key "
+                   "the scan varies)");
+  scan->add_option("--output", options.output, "output directory in place of the scan file's output");
+  scan->add_option("--base", options.base, "base scene in place of the scan file's base (relative to here)");
   return scan;
 }
 
@@ -608,7 +625,7 @@ int run_scan(const ScanOptions& options) {
   std::vector<Scene> scenes;
   std::vector<Point> points;
   try {
-    scan = read_scan_file(options.file);
+    scan = read_scan_file(options.file, {options.set, options.output, options.base});
     scenes = validate_points(scan);
     points = classify(scan, scenes);
   } catch (const ScanError& e) {

@@ -1,10 +1,11 @@
-// `stribeck scan SCAN.toml [--jobs N] [--dry-run]`: every point of a scan file (io/scan_file.hpp) as its own
+// `stribeck scan SCAN.toml [--jobs N] [--dry-run] [--set key=value ...] [--output DIR] [--base SCENE]`: every point of a scan file (io/scan_file.hpp) as its own
 // `stribeck run` child process, at most N at once, each in <output>/<point name>/ with its output in log.txt.
 // Points whose summary.json says "completed" are kept; the others are run from scratch. After every point,
 // <output>/scan.csv and <output>/scan.h5 are rewritten with one row per point.
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace CLI {
 class App;
@@ -16,6 +17,9 @@ struct ScanOptions {
   std::string file;
   int jobs = 0;  // 0: the scan file's jobs
   bool dry_run = false;
+  std::vector<std::string> set;  // after the file's [set]; refused for a key the scan varies
+  std::string output;            // in place of the file's output
+  std::string base;              // in place of the file's base
 };
 
 // Registers the subcommand on `app`, filling `options` when it is parsed.

@@ -135,41 +135,50 @@ class Reader {
     if (!it->second.is_table())
       fail(table + " = " + toml_text(it->second) + ": must be a section [" + table + "] of \"section.key\" = " +
            (table == "set" ? "value" : "[values]") + " lines");
-    flatten(it->second, "", table, out);
+    return entries_in(it->second, "[" + table + "]", {});
+  }
+
+  // The scene keys of one table, `where` naming it in messages ("[set]", "[[case]] ref"); keys in `skip` (a
+  // case's name) are not scene keys.
+  std::vector<Entry> entries_in(const Value& t, const std::string& where, const std::set<std::string>& skip) const {
+    std::vector<Entry> out;
+    flatten(t, "", where, skip, out);
     std::sort(out.begin(), out.end(), [](const Entry& a, const Entry& b) { return a.at < b.at; });
     std::set<std::string> seen;
     for (const Entry& e : out)
-      if (!seen.insert(e.key).second) fail("[" + table + "] " + e.key + " is given twice");
+      if (!seen.insert(e.key).second) fail(where + " " + e.key + " is given twice");
     return out;
   }
 
-  void check_value(const std::string& table, const std::string& key, const Value& v, const Value& shown) const {
+  void check_value(const std::string& where, const std::string& key, const Value& v, const Value& shown) const {
     if (!is_plain_value(v))
-      fail("[" + table + "] " + key + " = " + toml_text(shown) + ": values must be numbers, strings, booleans or " +
+      fail(where + " " + key + " = " + toml_text(shown) + ": values must be numbers, strings, booleans or " +
            "lists of them");
-    check_fits(table, key, v, shown);
+    check_fits(where, key, v, shown);
   }
 
   // A number toml11 could not hold (io/toml_numbers.hpp) would reach the points clamped, as a valid value.
-  void check_fits(const std::string& table, const std::string& key, const Value& v, const Value& shown) const {
+  void check_fits(const std::string& where, const std::string& key, const Value& v, const Value& shown) const {
     if (v.is_array()) {
-      for (const Value& x : v.as_array()) check_fits(table, key, x, shown);
+      for (const Value& x : v.as_array()) check_fits(where, key, x, shown);
       return;
     }
     if (const std::string why = number_misfit(v); !why.empty())
-      fail("[" + table + "] " + key + " = " + toml_text(shown) + ": " + number_text(v) + " " + why);
+      fail(where + " " + key + " = " + toml_text(shown) + ": " + number_text(v) + " " + why);
   }
 
  private:
-  void flatten(const Value& t, const std::string& prefix, const std::string& table, std::vector<Entry>& out) const {
+  void flatten(const Value& t, const std::string& prefix, const std::string& where, const std::set<std::string>& skip,
+               std::vector<Entry>& out) const {
     for (const auto& [k, v] : t.as_table()) {
       const std::string key = prefix.empty() ? k : prefix + "." + k;
+      if (prefix.empty() && skip.count(k)) continue;
       if (v.is_table()) {
-        flatten(v, key, table, out);
+        flatten(v, key, where, skip, out);
         continue;
       }
       if (!is_section_key(key))
-        fail("[" + table + "] key \"" + key + "\": must be a scene key section.key, e.g. \"flow.shear_rate\"");
+        fail(where + " key \"" + key + "\": must be a scene key section.key, e.g. \"flow.shear_rate\"");
       const auto loc = v.location();
       out.push_back({key, &v, {loc.line(), loc.column()}});
     }
@@ -206,7 +215,77 @@ std::vector<std::string> key_labels(const std::vector<std::string>& keys) {
 
 }  // namespace
 
-ScanFile parse_scan(const std::string& toml_text_in, const std::string& source) {
+// The scene keys whose values are paths (the path() fields of io/scene_reader.cpp but output.directory, which
+// the scan sets itself; a test checks the two lists against each other).
+const std::vector<std::string>& scan_path_keys() {
+  static const std::vector<std::string> keys{"particles.configuration", "particles.checkpoint"};
+  return keys;
+}
+
+const std::vector<std::string>& scan_file_keys() {
+  static const std::vector<std::string> keys{"base", "output", "jobs", "set", "grid", "zip", "case"};
+  return keys;
+}
+
+namespace {
+
+bool is_path_key(const std::string& key) {
+  const auto& keys = scan_path_keys();
+  return std::find(keys.begin(), keys.end(), key) != keys.end();
+}
+
+// A relative path made absolute against `dir` ("" for the working directory), so that the point's run, which
+// takes its overrides as typed where it runs, reads the file the scan means.
+std::string absolute_path(const std::string& path, const fs::path& dir) {
+  if (path.empty() || fs::path(path).is_absolute()) return path;
+  std::error_code ec;
+  const fs::path joined = dir / path;
+  const fs::path absolute = fs::absolute(joined, ec);
+  return (ec ? joined : absolute).lexically_normal().string();
+}
+
+// The override text of a value from the scan file: a path key's relative path resolved against the scan file.
+std::string override_text(const std::string& key, const Value& v, const fs::path& scan_dir) {
+  if (is_path_key(key) && v.is_string()) return toml_quote(absolute_path(v.as_string().str, scan_dir));
+  return toml_text(v);
+}
+
+std::string trimmed(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t");
+  if (first == std::string::npos) return "";
+  return s.substr(first, s.find_last_not_of(" \t") - first + 1);
+}
+
+// A --set value as the scene reader takes it (TOML, or else the text as a string), for a path key: the path
+// typed on the command line is relative to the working directory, as with `stribeck run --set`.
+std::string command_line_path(const std::string& text) {
+  std::string path = text;
+  try {
+    std::istringstream in("v = " + text);
+    const Value doc = toml::parse(in, "--set");
+    if (doc.as_table().count("v") && doc.as_table().at("v").is_string()) path = doc.as_table().at("v").as_string().str;
+  } catch (const std::exception&) {
+    // not a TOML value: the text is the path
+  }
+  return toml_quote(absolute_path(path, ""));
+}
+
+// Case names become part of directory names: plain characters only, so that no name needs quoting in a shell
+// or escapes the scan's output directory.
+bool is_safe_case_name(const std::string& s) {
+  return !s.empty() && s != "." && s != ".." && std::all_of(s.begin(), s.end(), [](unsigned char ch) {
+    return std::isalnum(ch) || ch == '_' || ch == '-' || ch == '.' || ch == '+';
+  });
+}
+
+struct Case {
+  std::string name;
+  std::vector<Entry> entries;
+};
+
+}  // namespace
+
+ScanFile parse_scan(const std::string& toml_text_in, const std::string& source, const ScanCommandLine& command_line) {
   Reader r(source);
   Value root;
   try {
@@ -216,36 +295,51 @@ ScanFile parse_scan(const std::string& toml_text_in, const std::string& source) 
     throw ScanError(source + ": TOML syntax error: " + e.what());
   }
 
-  const std::set<std::string> allowed{"base", "output", "jobs", "set", "grid", "zip"};
+  const std::set<std::string> allowed(scan_file_keys().begin(), scan_file_keys().end());
   std::map<std::string, const Value*> top;  // sorted, so the first problem reported does not depend on hashing
   for (const auto& [k, v] : root.as_table()) top[k] = &v;
   for (const auto& [k, v] : top)
     if (!allowed.count(k))
       r.fail("unknown " + std::string(v->is_table() ? "section [" + k + "]" : "top-level key " + k) +
-             "; allowed: base, output, jobs, [set], [grid], [zip]");
+             "; allowed: base, output, jobs, [set], [grid], [zip], [[case]]");
 
   ScanFile scan;
   scan.source = source;
-  if (!top.count("base")) r.fail("base is missing: give the scene file to scan, relative to the scan file");
-  const Value& base = *top.at("base");
-  if (!base.is_string() || base.as_string().str.empty())
-    r.fail("base = " + toml_text(base) + ": must be the scene file (a non-empty string), relative to the scan file");
-  if (const std::string problem = path_problem(base.as_string().str); !problem.empty())
-    r.fail("base = " + toml_text(base) + ": " + problem);
-  fs::path base_path(base.as_string().str);
-  if (base_path.is_relative()) base_path = fs::path(source).parent_path() / base_path;
-  scan.base = base_path.lexically_normal().string();
+  const fs::path scan_dir = fs::path(source).parent_path();
   std::error_code ec;
-  if (!fs::is_regular_file(scan.base, ec))
-    r.fail("base = " + toml_text(base) + ": no such scene file (looked for '" + scan.base + "')");
+  if (!command_line.base.empty()) {
+    // --base: a scene named on the command line, relative to the working directory; the file's base is unused.
+    if (const std::string problem = path_problem(command_line.base); !problem.empty())
+      r.fail("--base " + command_line.base + ": " + problem);
+    scan.base = fs::path(command_line.base).lexically_normal().string();
+    if (!fs::is_regular_file(scan.base, ec)) r.fail("--base " + command_line.base + ": no such scene file");
+  } else {
+    if (!top.count("base")) r.fail("base is missing: give the scene file to scan, relative to the scan file");
+    const Value& base = *top.at("base");
+    if (!base.is_string() || base.as_string().str.empty())
+      r.fail("base = " + toml_text(base) + ": must be the scene file (a non-empty string), relative to the scan file");
+    if (const std::string problem = path_problem(base.as_string().str); !problem.empty())
+      r.fail("base = " + toml_text(base) + ": " + problem);
+    fs::path base_path(base.as_string().str);
+    if (base_path.is_relative()) base_path = scan_dir / base_path;
+    scan.base = base_path.lexically_normal().string();
+    if (!fs::is_regular_file(scan.base, ec))
+      r.fail("base = " + toml_text(base) + ": no such scene file (looked for '" + scan.base + "')");
+  }
 
-  if (!top.count("output")) r.fail("output is missing: give the directory that receives one directory per point");
-  const Value& output = *top.at("output");
-  if (!output.is_string() || output.as_string().str.empty())
-    r.fail("output = " + toml_text(output) + ": must be a directory (a non-empty string)");
-  if (const std::string problem = path_problem(output.as_string().str); !problem.empty())
-    r.fail("output = " + toml_text(output) + ": " + problem);
-  scan.output = output.as_string().str;
+  if (!command_line.output.empty()) {
+    if (const std::string problem = path_problem(command_line.output); !problem.empty())
+      r.fail("--output " + command_line.output + ": " + problem);
+    scan.output = command_line.output;
+  } else {
+    if (!top.count("output")) r.fail("output is missing: give the directory that receives one directory per point");
+    const Value& output = *top.at("output");
+    if (!output.is_string() || output.as_string().str.empty())
+      r.fail("output = " + toml_text(output) + ": must be a directory (a non-empty string)");
+    if (const std::string problem = path_problem(output.as_string().str); !problem.empty())
+      r.fail("output = " + toml_text(output) + ": " + problem);
+    scan.output = output.as_string().str;
+  }
 
   if (top.count("jobs")) {
     const Value& jobs = *top.at("jobs");
@@ -267,14 +361,82 @@ ScanFile parse_scan(const std::string& toml_text_in, const std::string& source) 
         r.fail(e.key + " is given in both [" + it->second + "] and [" + table + "]; give each key once");
     }
 
-  for (const Entry& e : set) r.check_value("set", e.key, *e.value, *e.value);
+  // [[case]]: named sets of keys, one more axis. A case's key may override [set], but a key a case sets and a
+  // grid or zip varies would have two values at one point.
+  std::vector<Case> cases;
+  std::map<std::string, std::vector<std::string>> cases_of_key;  // key -> the cases that set it
+  if (top.count("case")) {
+    const Value& list = *top.at("case");
+    const bool tables_only = list.is_array() && !list.as_array().empty() &&
+                             std::all_of(list.as_array().begin(), list.as_array().end(),
+                                         [](const Value& x) { return x.is_table(); });
+    if (!tables_only)
+      r.fail("case = " + toml_text(list) + ": must be [[case]] tables, each with name = \"...\" and " +
+             "\"section.key\" = value lines");
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < list.as_array().size(); ++i) {
+      const Value& t = list.as_array()[i];
+      const std::string which = "[[case]] number " + std::to_string(i + 1);
+      const auto name_it = t.as_table().find("name");
+      if (name_it == t.as_table().end())
+        r.fail(which + ": name is missing; give each case name = \"...\", the start of its points' directory names");
+      const Value& name = name_it->second;
+      if (!name.is_string() || !is_safe_case_name(name.as_string().str))
+        r.fail(which + ": name = " + toml_text(name) + ": must be a non-empty string of letters, digits and " +
+               "_ - . + (it names directories)");
+      Case c;
+      c.name = name.as_string().str;
+      if (!names.insert(c.name).second) r.fail("[[case]] " + c.name + ": the name is given to two cases; make them unique");
+      const std::string where = "[[case]] " + c.name;
+      c.entries = r.entries_in(t, where, {"name"});
+      for (const Entry& e : c.entries) {
+        if (e.key == "output.directory")
+          r.fail(where + " output.directory: the scan sets it, to " + scan.output + "/<point name>; change output " +
+                 "instead");
+        if (auto it = table_of.find(e.key); it != table_of.end() && it->second != "set")
+          r.fail(where + " sets " + e.key + ", which [" + it->second + "] varies; give a varied key in one place " +
+                 "(in every case, or in [" + it->second + "])");
+        r.check_value(where, e.key, *e.value, *e.value);
+        cases_of_key[e.key].push_back(c.name);
+      }
+      cases.push_back(std::move(c));
+    }
+  }
+
+  // [set], then --set: the fixed part of every point, one override per key.
+  std::vector<std::pair<std::string, std::string>> fixed;  // key, override
+  for (const Entry& e : set) {
+    r.check_value("[set]", e.key, *e.value, *e.value);
+    fixed.emplace_back(e.key, e.key + "=" + override_text(e.key, *e.value, scan_dir));
+  }
+  for (const std::string& o : command_line.set) {
+    const auto eq = o.find('=');
+    const std::string key = trimmed(o.substr(0, eq));
+    if (eq == std::string::npos || !is_section_key(key))
+      r.fail("--set '" + o + "': expected section.key=value, e.g. flow.shear_rate=0.5");
+    if (key == "output.directory")
+      r.fail("--set " + o + ": the scan sets output.directory, to <output>/<point name>; use --output instead");
+    if (auto it = table_of.find(key); it != table_of.end() && it->second != "set")
+      r.fail("--set " + o + ": [" + it->second + "] varies " + key + "; a key set on the command line must not " +
+             "also be varied (edit the scan file instead)");
+    if (auto it = cases_of_key.find(key); it != cases_of_key.end())
+      r.fail("--set " + o + ": [[case]] " + it->second.front() + " sets " + key + "; a key set on the command line " +
+             "must not also be varied (edit the scan file instead)");
+    const std::string text = trimmed(o.substr(eq + 1));
+    const std::string override = key + "=" + (is_path_key(key) ? command_line_path(text) : text);
+    scan.command_line_set.push_back(override);
+    auto it = std::find_if(fixed.begin(), fixed.end(), [&](const auto& f) { return f.first == key; });
+    if (it == fixed.end()) fixed.emplace_back(key, override);
+    else it->second = override;
+  }
+
   auto list_of = [&](const std::string& table, const Entry& e) {
     if (!e.value->is_array() || e.value->as_array().empty())
       r.fail("[" + table + "] " + e.key + " = " + toml_text(*e.value) +
              ": must be a non-empty list of values, e.g. [0.1, 1.0]");
     std::vector<const Value*> values;
     for (const Value& v : e.value->as_array()) {
-      r.check_value(table, e.key, v, *e.value);
+      r.check_value("[" + table + "]", e.key, v, *e.value);
       values.push_back(&v);
     }
     return values;
@@ -306,53 +468,70 @@ ScanFile parse_scan(const std::string& toml_text_in, const std::string& source) 
       for (const auto& list : lists) axis[i].push_back(list[i]);
     axes.push_back(axis);
   }
-  if (axes.empty()) r.fail("no [grid] or [zip] lists: nothing to scan (run a single scene with stribeck run)");
-  std::size_t total = 1;
+  if (axes.empty() && cases.empty())
+    r.fail("no [grid] or [zip] lists and no [[case]]: nothing to scan (run a single scene with stribeck run)");
+  std::size_t total = std::max<std::size_t>(cases.size(), 1);
   for (const auto& axis : axes) {
     total *= axis.size();
     if (total > kMaxPoints)
       r.fail("the lists make more than " + std::to_string(kMaxPoints) + " points; split the scan into smaller ones");
   }
+  for (const Case& c : cases) scan.cases.push_back(c.name);
 
-  std::vector<std::string> fixed;
-  for (const Entry& e : set) fixed.push_back(e.key + "=" + toml_text(*e.value));
   const std::vector<std::string> labels = key_labels(scan.varied_keys);
   std::map<std::string, std::size_t> point_of_name;
-  std::vector<std::size_t> index(axes.size(), 0);
-  while (true) {
-    ScanPoint p;
-    for (std::size_t a = 0; a < axes.size(); ++a)
-      for (const Value* v : axes[a][index[a]]) p.values.push_back(scan_value(*v));
-    p.overrides = fixed;
-    for (std::size_t k = 0; k < p.values.size(); ++k) {
-      p.name += (k ? "__" : "") + labels[k] + "=" + file_name_safe(p.values[k].label);
-      p.overrides.push_back(scan.varied_keys[k] + "=" + p.values[k].toml);
-    }
-    if (p.name.size() > kMaxNameLength)
-      r.fail("point " + p.name + ": the directory name is longer than " + std::to_string(kMaxNameLength) +
-             " characters; vary fewer keys or use shorter values");
-    if (auto [it, fresh] = point_of_name.emplace(p.name, scan.points.size()); !fresh)
-      r.fail("two points share the directory name " + p.name + " (values that differ only in characters not allowed "
-             "in file names, or a value listed twice)");
-    p.directory = (fs::path(scan.output) / p.name).string();
-    p.overrides.push_back("output.directory=" + toml_quote(p.directory));
-    scan.points.push_back(std::move(p));
+  // Without cases, one pass with no case; with them, the cases vary slowest.
+  for (std::size_t ci = 0; ci < std::max<std::size_t>(cases.size(), 1); ++ci) {
+    const Case* c = cases.empty() ? nullptr : &cases[ci];
+    std::set<std::string> case_keys;
+    if (c)
+      for (const Entry& e : c->entries) case_keys.insert(e.key);
+    std::vector<std::size_t> index(axes.size(), 0);
+    while (true) {
+      ScanPoint p;
+      std::vector<const Value*> raw;  // the values as written, one per varied key
+      for (std::size_t a = 0; a < axes.size(); ++a)
+        for (const Value* v : axes[a][index[a]]) {
+          raw.push_back(v);
+          p.values.push_back(scan_value(*v));
+        }
+      for (const auto& [key, override] : fixed)
+        if (!case_keys.count(key)) p.overrides.push_back(override);
+      if (c) {
+        p.case_name = c->name;
+        p.name = "case=" + c->name;
+        for (const Entry& e : c->entries) p.overrides.push_back(e.key + "=" + override_text(e.key, *e.value, scan_dir));
+      }
+      for (std::size_t k = 0; k < p.values.size(); ++k) {
+        p.name += (p.name.empty() ? "" : "__") + labels[k] + "=" + file_name_safe(p.values[k].label);
+        p.overrides.push_back(scan.varied_keys[k] + "=" + override_text(scan.varied_keys[k], *raw[k], scan_dir));
+      }
+      if (p.name.size() > kMaxNameLength)
+        r.fail("point " + p.name + ": the directory name is longer than " + std::to_string(kMaxNameLength) +
+               " characters; vary fewer keys or use shorter values");
+      if (auto [it, fresh] = point_of_name.emplace(p.name, scan.points.size()); !fresh)
+        r.fail("two points share the directory name " + p.name + " (values that differ only in characters not " +
+               "allowed in file names, or a value listed twice)");
+      p.directory = (fs::path(scan.output) / p.name).string();
+      p.overrides.push_back("output.directory=" + toml_quote(p.directory));
+      scan.points.push_back(std::move(p));
 
-    std::size_t a = axes.size();
-    while (a > 0 && ++index[a - 1] == axes[a - 1].size()) index[--a] = 0;
-    if (a == 0) break;
+      std::size_t a = axes.size();
+      while (a > 0 && ++index[a - 1] == axes[a - 1].size()) index[--a] = 0;
+      if (a == 0) break;
+    }
   }
   return scan;
 }
 
-ScanFile read_scan_file(const std::string& path) {
+ScanFile read_scan_file(const std::string& path, const ScanCommandLine& command_line) {
   std::error_code ec;
   std::ifstream in;
   if (!fs::is_directory(path, ec)) in.open(path, std::ios::binary);
   if (!in.is_open()) throw ScanError("cannot open scan file '" + path + "'");
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_scan(text.str(), path);
+  return parse_scan(text.str(), path, command_line);
 }
 
 std::vector<Scene> validate_points(const ScanFile& scan) {

@@ -10,6 +10,9 @@
 //   [set]   "flow.strain" = 2.0               # the same for every point
 //   [grid]  "flow.shear_rate" = [0.1, 1.0]    # full product of these lists
 //   [zip]   "particles.seed" = [1, 2]         # equal-length lists varied together, one more grid axis
+//   [[case]] name = "ref"  "time.max_displacement" = 1e-4   # named settings, one more axis (the slowest)
+// Relative paths among those values (scan_path_keys()) are relative to the scan file, as base is.
+// The command line adds to it (ScanCommandLine): --set after [set], --output and --base in place of the file's.
 #pragma once
 
 #include <stdexcept>
@@ -35,10 +38,20 @@ struct ScanValue {
 };
 
 struct ScanPoint {
-  std::string name;                    // directory below ScanFile::output, e.g. shear_rate=0.1__kn=1000
+  std::string name;                    // directory below ScanFile::output, e.g. case=ref__shear_rate=0.1__kn=1000
+  std::string case_name;               // the [[case]] of the point; "" in a scan without cases
   std::string directory;               // output + "/" + name
   std::vector<ScanValue> values;       // one per ScanFile::varied_keys
-  std::vector<std::string> overrides;  // for read_scene and --set: [set], the varied keys, output.directory
+  std::vector<std::string> overrides;  // for read_scene and --set: [set] and --set, the case's keys, the varied
+                                       // keys, output.directory
+};
+
+// What `stribeck scan FILE` is given besides the file. Recorded in the points' scenes like the file's own
+// settings, so that a rerun with other values finds the completed points changed, as for an edited file.
+struct ScanCommandLine {
+  std::vector<std::string> set;  // section.key=value, applied after [set]; a path is relative to the working directory
+  std::string output;            // in place of the file's output when not empty
+  std::string base;              // in place of the file's base when not empty; relative to the working directory
 };
 
 struct ScanFile {
@@ -48,12 +61,21 @@ struct ScanFile {
   int jobs = 1;
   std::vector<std::string> varied_keys;  // [grid] keys, then [zip] keys, each in file order
   std::vector<ScanColumnKind> kinds;     // one per varied key
-  std::vector<ScanPoint> points;         // the first grid key varies slowest, the zip lists fastest
+  std::vector<std::string> cases;        // the [[case]] names, in file order; empty without cases
+  std::vector<std::string> command_line_set;  // the --set overrides as handed to the points (paths made absolute)
+  std::vector<ScanPoint> points;  // the cases vary slowest, then the first grid key, the zip lists fastest
 };
 
-ScanFile read_scan_file(const std::string& path);
-// Same, from TOML text; `source` names it in messages and locates the base scene.
-ScanFile parse_scan(const std::string& toml_text, const std::string& source);
+ScanFile read_scan_file(const std::string& path, const ScanCommandLine& command_line = {});
+// Same, from TOML text; `source` names it in messages and locates the base scene and relative paths.
+ScanFile parse_scan(const std::string& toml_text, const std::string& source,
+                    const ScanCommandLine& command_line = {});
+
+// The top-level keys and tables of a scan file (docs/scenes.md documents each).
+const std::vector<std::string>& scan_file_keys();
+// The scene keys whose values are paths, which the scan resolves before handing them to a point: a point's
+// run reads every override as typed where it runs, so a path written in the scan file must reach it absolute.
+const std::vector<std::string>& scan_path_keys();
 
 // The resolved scene of every point, in order. Throws ScanError naming the scan file and the point.
 std::vector<Scene> validate_points(const ScanFile& scan);
