@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "io/scan_file.hpp"
 #include "physics/interaction_registry.hpp"
 
 namespace {
@@ -50,12 +51,22 @@ std::map<std::string, std::set<std::string>> documented_keys(const std::string& 
   const std::regex row(R"re(^\| `([a-z_0-9]+)` \|)re");
   std::string current;
   std::istringstream lines(doc);
+  const std::regex any_heading(R"re(^#+ )re");  // a heading without [section] ends the section's tables
   for (std::string line; std::getline(lines, line);) {
     std::smatch m;
     if (std::regex_search(line, m, heading)) current = m[1];
+    else if (std::regex_search(line, any_heading)) current.clear();
     else if (!current.empty() && std::regex_search(line, m, row)) keys[current].insert(m[1]);
   }
   return keys;
+}
+
+// The text of docs/scenes.md under "## Scan files", up to the next heading of that level.
+std::string scan_section(const std::string& doc) {
+  const auto start = doc.find("\n## Scan files\n");
+  if (start == std::string::npos) return "";
+  const auto end = doc.find("\n## ", start + 1);
+  return doc.substr(start, end == std::string::npos ? std::string::npos : end - start);
 }
 }  // namespace
 
@@ -77,5 +88,25 @@ TEST_CASE("docs/scenes.md lists exactly the keys the scene schemas declare", "[d
       INFO("documented [" << section << "] " << key);
       CHECK(schema.at(section).count(key) == 1);
     }
+  }
+}
+
+// The scan file's keys and the scan command's options, likewise: each top-level key or table of a scan file is a
+// row `key`, `[table]` or `[[table]]` of the table under "## Scan files".
+TEST_CASE("docs/scenes.md lists exactly the keys a scan file takes, and the scan's options", "[docs]") {
+  const std::string section = scan_section(read_text(std::string(STRIBECK_SOURCE_DIR) + "/docs/scenes.md"));
+  REQUIRE(!section.empty());
+  std::set<std::string> documented;
+  const std::regex row(R"re(^\| `\[{0,2}([a-z_]+)\]{0,2}` \|)re");
+  std::istringstream lines(section);
+  for (std::string line; std::getline(lines, line);) {
+    std::smatch m;
+    if (std::regex_search(line, m, row)) documented.insert(m[1]);
+  }
+  const std::set<std::string> keys(stribeck::scan_file_keys().begin(), stribeck::scan_file_keys().end());
+  CHECK(documented == keys);
+  for (const char* option : {"--jobs", "--dry-run", "--set", "--output", "--base"}) {
+    INFO(option);
+    CHECK(section.find(option) != std::string::npos);
   }
 }

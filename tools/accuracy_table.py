@@ -6,8 +6,9 @@
 
 SCAN is the scan's output directory or its scan.csv; each point's summary.json and results.h5 are read from its
 directory beside it. The reference is the scan's first point, or the one point whose varied keys have the values
-given with --reference. A setting is labelled by its value of the first varied key and by every other varied key
-where it departs from that key's most common value, which is printed above the table.
+given with --reference (case=NAME for a scan's [[case]]). A setting is labelled by its case, if the scan has cases,
+else by its value of the first varied key; and by every other varied key where it departs from that key's most
+common value, which is printed above the table.
 
 Two errors are given for each difference from the reference. "combined" treats the two runs as independent.
 "paired" is the standard error of the difference of the two η_r(strain) series, sampled at the reference's
@@ -54,10 +55,9 @@ def load(path, reference=()):
     short = short_names(shown)
     settings = []
     for number, r in enumerate(rows, 1):
-        if "case" in varied:
-            label = r["case"]
-        else:
-            label = " ".join(f"{short[k]}={r[k]}" for i, k in enumerate(shown) if i == 0 or r[k] != common[k])
+        departures = [f"{short[k]}={r[k]}" for i, k in enumerate(shown)
+                      if r[k] != common[k] or (i == 0 and "case" not in varied)]
+        label = " ".join(([r["case"]] if "case" in varied else []) + departures)
         point = os.path.join(directory, r["point"])
         summary = scene = None
         try:
@@ -77,7 +77,8 @@ def load(path, reference=()):
     matches = [s for s in settings if all(same_value(s.values[k], v) for k, v in wanted)] if wanted else settings[:1]
     if len(matches) != 1:
         sys.exit(f"{path}: --reference {' '.join(reference)} matches {len(matches)} points, not one")
-    return settings, matches[0], {k: v for k, v in common.items() if k != shown[0]}
+    # The first varied key is in every label unless the case names the point.
+    return settings, matches[0], {k: v for k, v in common.items() if "case" in varied or k != shown[0]}
 
 
 def completed(s):
