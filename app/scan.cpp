@@ -297,10 +297,14 @@ void write_h5(const std::string& path, const ScanFile& scan, const std::vector<C
 
   auto attribute = [&](const char* name, const std::vector<std::string>& values, bool scalar) {
     const hsize_t len = values.size();
-    const H5 s(scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &len, nullptr), H5Sclose);
+    // An empty list (a scan of cases alone varies no key) is an attribute with a null dataspace: HDF5 takes no
+    // zero-length buffer.
+    const bool empty = !scalar && values.empty();
+    const H5 s(scalar ? H5Screate(H5S_SCALAR) : empty ? H5Screate(H5S_NULL) : H5Screate_simple(1, &len, nullptr),
+               H5Sclose);
     const H5 a(H5Acreate2(file.id, name, str.id, s.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
     const auto p = strings(values);
-    if (a.id < 0 || H5Awrite(a.id, str.id, p.data()) < 0)
+    if (a.id < 0 || (!empty && H5Awrite(a.id, str.id, p.data()) < 0))
       throw std::runtime_error("cannot write " + path + ":/@" + name);
   };
   std::vector<std::string> names;
@@ -311,8 +315,8 @@ void write_h5(const std::string& path, const ScanFile& scan, const std::vector<C
   attribute("base", {scan.base}, true);
   attribute("output", {scan.output}, true);
   // What the command line added: with the scan file, all that decides the points' scenes.
-  if (!scan.command_line_set.empty()) attribute("set", scan.command_line_set, false);
-  if (!scan.cases.empty()) attribute("cases", scan.cases, false);
+  attribute("set", scan.command_line_set, false);
+  attribute("cases", scan.cases, false);
 }
 
 // Through temporary files and renames: a reader, or a crash, never sees half a table.

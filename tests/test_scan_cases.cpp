@@ -2,6 +2,7 @@
 // points they make (parse_scan), what they refuse, and end to end through the binary (tiny points).
 #include <catch2/catch.hpp>
 
+#include <hdf5.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -121,6 +122,41 @@ std::string status_of(const fs::path& point) {
   std::ifstream in(point / "summary.json");
   if (!in) return "(no summary.json)";
   return nlohmann::json::parse(in).value("status", "");
+}
+
+// A list-of-strings attribute of scan.h5's root, or {"(missing)"}.
+std::vector<std::string> h5_strings(const fs::path& file, const char* name) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return {"(missing)"};
+  std::vector<std::string> out{"(missing)"};
+  if (H5Aexists(f, name) > 0) {
+    const hid_t a = H5Aopen(f, name, H5P_DEFAULT);
+    const hid_t space = H5Aget_space(a);
+    const hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, H5T_VARIABLE);
+    H5Tset_cset(type, H5T_CSET_UTF8);  // as written: HDF5 converts no strings between character sets
+    const hssize_t n = H5Sget_simple_extent_type(space) == H5S_NULL ? 0 : H5Sget_simple_extent_npoints(space);
+    std::vector<char*> p(static_cast<std::size_t>(n), nullptr);
+    out.clear();
+    if (n > 0 && H5Aread(a, type, p.data()) >= 0)
+      for (char* c : p) {
+        out.emplace_back(c ? c : "");
+        H5free_memory(c);
+      }
+    H5Tclose(type);
+    H5Sclose(space);
+    H5Aclose(a);
+  }
+  H5Fclose(f);
+  return out;
+}
+
+bool h5_has(const fs::path& file, const char* name) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return false;
+  const bool has = H5Lexists(f, name, H5P_DEFAULT) > 0;
+  H5Fclose(f);
+  return has;
 }
 
 const std::string kHead = "base = \"../good_scene.toml\"\noutput = \"runs/x\"\n";
@@ -331,6 +367,11 @@ name = "fast"
   CHECK(rows[1].at("case") == "fast");
   CHECK(rows[1].at("point") == "case=fast");
   CHECK(rows[1].at("status") == "completed");
+  // scan.h5 has the same columns and records what the command line added.
+  CHECK(h5_has(moved / "scan.h5", "case"));
+  CHECK(h5_strings(moved / "scan.h5", "set") == std::vector<std::string>{"flow.strain=0.02"});
+  CHECK(h5_strings(moved / "scan.h5", "cases") == std::vector<std::string>{"slow", "fast"});
+  CHECK(h5_strings(moved / "scan.h5", "varied_keys").empty());
 
   const auto again = run_stribeck({"scan", file.string(), "--set", "flow.strain=0.02", "--output", moved.string()});
   CHECK(again.code == 0);
