@@ -244,7 +244,7 @@ name = "fine"
   CHECK(refusal(kHead + "[[case]]\nname = \"A-1.5_x+y\"\n") == "(accepted)");
 }
 
-TEST_CASE("scan --set applies after [set] and is refused for a varied key; --output replaces output", "[scan]") {
+TEST_CASE("scan --set applies after [set] and is refused for a varied key, --output replaces output", "[scan]") {
   const std::string body = kHead + R"([set]
 "flow.strain" = 2.0
 [grid]
@@ -335,7 +335,7 @@ name = "other"
              Contains("configuration = \"" + other + "\""));
 }
 
-TEST_CASE("scan end to end: cases, --set and --output; a rerun with another --set is refused", "[scan]") {
+TEST_CASE("scan end to end: cases, --set and --output, and a rerun with another --set is refused", "[scan]") {
   TempDir tmp("e2e");
   const fs::path file = make_scan(tmp.path, R"(jobs = 2
 [set]
