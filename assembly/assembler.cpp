@@ -342,4 +342,23 @@ void Assembler::restore_histories(ArchiveReader& in) {
   }
 }
 
+Eigen::VectorXd Assembler::apply_resistance(const std::vector<double>& radii, const Eigen::VectorXd& v) const {
+  Eigen::VectorXd out(v.size());
+  for (std::size_t i = 0; i < radii.size(); ++i) {
+    const auto k = static_cast<Eigen::Index>(6 * i);
+    const double a = radii[i];
+    out.segment<3>(k) = a * v.segment<3>(k);  // the drags of build_system
+    out.segment<3>(k + 3) = (4.0 / 3.0 * a * a * a) * v.segment<3>(k + 3);
+  }
+  for (std::size_t c = 0; c < components_.size(); ++c)
+    for (std::size_t p = 0; p < pairs_.size(); ++p) {
+      const PairResponse& r = responses_[c][p];
+      if (!r.has_resistance) continue;
+      const Vector12 f = resistance_block(geometry_[p].n, r.resistance) * gather(p, v);
+      out.segment<6>(6 * pairs_[p].i) += f.head<6>();
+      out.segment<6>(6 * pairs_[p].j) += f.tail<6>();
+    }
+  return out;
+}
+
 }  // namespace stribeck

@@ -117,6 +117,9 @@ class Assembler {
   Vector12 end_of_step_force(std::size_t c, std::size_t p, const Eigen::VectorXd& velocity,
                              ForcePart part = ForcePart::all) const;
   const AssemblyParameters& parameters() const { return params_; }
+  // R v: the hydrodynamic resistance alone (self drag and the pairs' lubrication), without the stiffness dt K
+  // of the assembled matrix R + dt K. The error controller's filter needs it (docs/model.md §5.13).
+  Eigen::VectorXd apply_resistance(const std::vector<double>& radii, const Eigen::VectorXd& v) const;
   void save_histories(ArchiveWriter& out) const;
   void restore_histories(ArchiveReader& in);
 

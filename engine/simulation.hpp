@@ -153,7 +153,7 @@ class Simulation {
   double velocity_correlation() const;
   // time.tolerance (engine/step_error_control.cpp): the local error of the step just solved over τ dt, and
   // whether it is to be redone (report.dt shortened); otherwise the next step's dt is set from it.
-  double step_error_ratio() const;
+  double step_error_ratio();
   bool reject_for_error(StepReport& report);
   // The displacement one step may carry before the step is shortened: time.max_displacement, or with error
   // control kControlledDisplacement of the smallest radius.

@@ -14,14 +14,23 @@
 
 namespace stribeck {
 
-double Simulation::step_error_ratio() const {
-  double change = 0;  // max over particles of |ΔU| and a |ΔΩ|: the motion of a surface point
+// The estimate filtered by the step's own matrix, (R + dt K)⁻¹ R (dt/2) ΔV (Shampine's estimate for stiff
+// problems: (I − dt J)⁻¹ with J = −R⁻¹K the Jacobian of overdamped motion): a stiff contact's velocity changes
+// with dt by O(γ̇ a) however short the step, but backward Euler damps that mode and its error with it, so
+// the raw estimate would hold every step of a dense suspension at resolving contact transients. Its root mean
+// square over particles (|ΔU| and a|ΔΩ|, the motion of a surface point) is the measure, as ODE codes use.
+double Simulation::step_error_ratio() {
+  const Eigen::VectorXd raw = velocity_ - previous_velocity_;
+  Eigen::VectorXd filtered = Eigen::VectorXd::Zero(raw.size());
+  const Eigen::VectorXd load = assembler_->apply_resistance(a_, raw);
+  const SolveStats stats = solver_->solve_again(assembler_->matrix(), load.data(), filtered.data());
+  seconds_.solve += stats.seconds_solve;
+  double sum = 0;
   for (std::size_t i = 0; i < x_.size(); ++i) {
     const auto k = static_cast<Eigen::Index>(6 * i);
-    const double du = (velocity_.segment<3>(k) - previous_velocity_.segment<3>(k)).norm();
-    const double dw = a_[i] * (velocity_.segment<3>(k + 3) - previous_velocity_.segment<3>(k + 3)).norm();
-    change = std::max({change, du, dw});
+    sum += filtered.segment<3>(k).squaredNorm() + a_[i] * a_[i] * filtered.segment<3>(k + 3).squaredNorm();
   }
+  const double change = x_.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(2 * x_.size()));
   return 0.5 * change / scene_.time.tolerance;  // (dt/2)|ΔV| / (τ dt)
 }
 

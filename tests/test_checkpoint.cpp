@@ -24,9 +24,13 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kScene = std::string(STRIBECK_SOURCE_DIR) + "/tests/data/restart_scene.toml";
 
-pid_t start_run(const std::string& dir) {
-  return stribeck::testing::spawn_stribeck({"run", kScene, "--no-progress", "--set", "output.directory=" + dir},
-                                           "/dev/null", dir + ".log", true);
+pid_t start_run(const std::string& dir, const std::vector<std::string>& settings = {}) {
+  std::vector<std::string> args{"run", kScene, "--no-progress", "--set", "output.directory=" + dir};
+  for (const auto& setting : settings) {
+    args.push_back("--set");
+    args.push_back(setting);
+  }
+  return stribeck::testing::spawn_stribeck(args, "/dev/null", dir + ".log", true);
 }
 
 int wait_exit(pid_t pid) {
@@ -80,15 +84,21 @@ std::string fresh_directory(const std::string& name) {
 }  // namespace
 
 TEST_CASE("SIGKILL at a random moment, then a restart, reproduces the uninterrupted run bitwise", "[checkpoint]") {
+  // The default step, the error-controlled step (whose next dt the checkpoint carries) and the consistent
+  // contact step (whose Newton starts from the checkpointed velocity).
+  const std::vector<std::string> settings = GENERATE(std::vector<std::string>{},
+                                                     std::vector<std::string>{"time.tolerance=0.05"},
+                                                     std::vector<std::string>{"time.contact_step=consistent"});
+  INFO("settings: " << (settings.empty() ? "default" : settings[0]));
   const std::string reference = fresh_directory("reference"), killed = fresh_directory("killed");
-  REQUIRE(wait_exit(start_run(reference)) == 0);
+  REQUIRE(wait_exit(start_run(reference, settings)) == 0);
 
   std::mt19937 rng(static_cast<unsigned>(std::chrono::steady_clock::now().time_since_epoch().count()));
   int delay_ms = std::uniform_int_distribution<int>(0, 300)(rng);
   // The kill must land before the run ends; a run that outpaced it is redone with a shorter delay.
   for (int attempt = 0; attempt < 4; ++attempt, delay_ms /= 3) {
     fs::remove_all(killed);
-    const pid_t pid = start_run(killed);
+    const pid_t pid = start_run(killed, settings);
     wait_for_checkpoint(killed);
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
     kill(pid, SIGKILL);
@@ -97,10 +107,10 @@ TEST_CASE("SIGKILL at a random moment, then a restart, reproduces the uninterrup
   }
   INFO("killed " << delay_ms << " ms after the first checkpoint");
   REQUIRE_FALSE(fs::exists(killed + "/summary.json"));
-  REQUIRE(wait_exit(start_run(killed)) == 0);
+  REQUIRE(wait_exit(start_run(killed, settings)) == 0);
   require_same_results(reference, killed);
   // A completed run is never overwritten: a third start refuses.
-  CHECK(wait_exit(start_run(killed)) == 2);
+  CHECK(wait_exit(start_run(killed, settings)) == 2);
   fs::remove_all(reference);
   fs::remove_all(killed);
 }
