@@ -78,6 +78,12 @@ inline double force_scale(const Assembler& assembler) {
   return scale;
 }
 
+// Condition 1's measure: the nonlinear end-of-step force balance (every normal law at the separation the step
+// produced, Assembler::exact_residual) of the step just taken, its largest entry over the force scale.
+inline double end_of_step_residual(const Simulation& sim) {
+  return sim.assembler().exact_residual(sim.velocity()).cwiseAbs().maxCoeff() / force_scale(sim.assembler());
+}
+
 // Runs `sim` until strain `until` (from wherever it is), recording every step and writing a state to
 // `state_prefix`<k>.bin when the strain first reaches save_at[k].
 inline Series advance(Simulation& sim, const Scene& scene, double until, const std::vector<double>& save_at = {},
@@ -111,7 +117,7 @@ inline Series advance(Simulation& sim, const Scene& scene, double until, const s
       r.dt = report.dt;
       r.eta = relative_viscosity(sim.stress().total(), sim.shear_rate());
       r.overlap = report.max_overlap;
-      r.residual = a.exact_residual(sim.velocity()).cwiseAbs().maxCoeff() / force_scale(a);
+      r.residual = end_of_step_residual(sim);
       r.retries = report.retries;
       r.newton_unconverged = report.newton_unconverged;
       if (!s.steps.empty()) {
@@ -175,7 +181,7 @@ struct CaseSpec {
   std::vector<std::string> long_step;     // the long step and its recommended settings
   std::vector<std::string> resolved_step{"time.max_displacement=1e-3"};
   double strain = 2.0;
-  std::vector<double> window_starts{0.5, 1.0, 1.5};
+  std::vector<double> window_starts{0.4, 0.8, 1.2, 1.6};
   double window = 0.1;
   double eta_tolerance = 0.05;
   bool newton = true;  // the long step runs Newton: its unconverged fraction must be 0

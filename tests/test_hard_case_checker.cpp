@@ -53,7 +53,7 @@ bool passes(const std::vector<Condition>& conditions, const std::string& number)
 
 }  // namespace
 
-TEST_CASE("hard-case checker: a long step equal to its reference passes, a wrong one is rejected", "[hard-case]") {
+TEST_CASE("hard-case checker: a long step equal to its reference passes and a wrong one is rejected", "[hard-case]") {
   const auto same = judge(made_up_case(1.0, 1.0, 1), 0.01);
   for (const char* k : {"1", "2", "3", "4", "5", "6", "7"}) CHECK(passes(same, k));
   CHECK_FALSE(passes(judge(made_up_case(1.0, 1.6, 1), 0.01), "3"));   // overlap 1.6× the reference
@@ -71,13 +71,49 @@ TEST_CASE("hard-case checker: a long step equal to its reference passes, a wrong
   CHECK_FALSE(passes(judge(off_balance, 0.01), "1"));
 }
 
+// Condition 1's measure on two spheres pressed into a Hertz contact at a long fixed step: exact-geometry
+// Newton converged balances the end-of-step forces far below 10⁻⁶ of the force scale; the linearised step,
+// whose forces are those of the straight-line tangent, does not.
+static double pressed_residual(bool exact_newton) {
+  Scene scene;
+  scene.contact = ContactSection{};
+  scene.contact->friction = FrictionLaw::none;
+  scene.time.dt = 1e-3;
+  if (exact_newton) {
+    scene.contact->newton_iterations = 40;
+    scene.contact->newton_tolerance = 1e-12;
+    scene.contact->newton_geometry = NewtonGeometry::exact;
+  }
+  Configuration c;
+  c.box = Vec3(40, 40, 40);
+  c.positions = {Vec3(10, 20, 20), Vec3(12.0105, 20, 20)};
+  c.radii = {1.0, 1.0};
+  Simulation sim(scene, c);
+  sim.set_shear_rate(0.0);
+  sim.set_external_forces({Vec3(50, 0, 0), Vec3(-50, 0, 0)});
+  double worst = 0;
+  for (int k = 0; k < 20; ++k) {
+    sim.step();
+    worst = std::max(worst, end_of_step_residual(sim));
+  }
+  return worst;
+}
+
+TEST_CASE("hard-case checker: the force-balance measure is met by converged exact Newton and not by the tangent",
+          "[hard-case]") {
+  const double exact = pressed_residual(true), linearised = pressed_residual(false);
+  INFO("exact Newton " << exact << ", linearised " << linearised);
+  CHECK(exact <= 1e-9);
+  CHECK(linearised > 1e-6);
+}
+
 // The failure on purpose, on a real run: the explicit scheme at the long step stops at its stability limit
 // (docs/model.md §5.9), and the checker reports that as a runaway, with the stop's diagnostic.
 TEST_CASE("hard-case checker: the explicit scheme at the long step is rejected as a runaway", "[stability]") {
   CaseSpec s;
   s.name = "S1 at γ̂ = 50 with the explicit scheme (must fail)";
   s.scene_file = "paper/phi057_log_decay.toml";
-  s.state = {"particles.box=10", "flow.shear_rate=50"};
+  s.state = {"particles.box=11", "flow.shear_rate=50"};
   s.long_step = {"time.max_displacement=0.01", "time.scheme=explicit"};
   s.newton = false;
   const CaseResult result = run_case(s);
