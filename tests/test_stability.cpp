@@ -48,15 +48,15 @@ TEST_CASE("S1 φ = 0.57 log decay at γ̂ = 0.3: the long step matches the resol
   require_all(s1(0.3, 0.10));
 }
 
-TEST_CASE("S2 φ = 0.48 constant μ = 1 linear k_n = 1e4 at γ̂ = 10: the long step matches the resolved one",
+TEST_CASE("S2 φ = 0.44 constant μ = 1 linear k_n = 1e4 at γ̂ = 10: the long step matches the resolved one",
           "[stability]") {
-  // φ = 0.48, not 0.55: resolved runs (10⁻³) of this state stop on the 0.1 overlap limit at φ = 0.55 (strain
-  // 0.37), 0.52 (0.78) and 0.50 (1.48), and at 0.48 η_r drifts 6 % between strain 1–1.5 and 1.5–2
-  // (docs/stability.md, "S2").
+  // φ = 0.44, not 0.55: in this box resolved runs (10⁻³) of the state stop on the 0.1 overlap limit at φ = 0.48
+  // (strain 1.29), η_r drifts 31 % between strain 1–1.5 and 1.5–2 at 0.46, and 2.5 % at 0.44 (docs/stability.md,
+  // "S2").
   CaseSpec s;
-  s.name = "S2 φ = 0.48 μ = 1, linear k_n = 1e4, γ̂ = 10";
+  s.name = "S2 φ = 0.44 μ = 1, linear k_n = 1e4, γ̂ = 10";
   s.scene_file = "paper/phi057_log_decay.toml";
-  s.state = {kBox, "particles.volume_fraction=0.48", "contact.normal=linear", "contact.kn=1e4",
+  s.state = {kBox, "particles.volume_fraction=0.44", "contact.normal=linear", "contact.kn=1e4",
              "contact.friction=constant", "contact.mu=1", "flow.shear_rate=10"};
   s.long_step = kStiffLong;
   s.eta_tolerance = 0.10;
@@ -67,7 +67,8 @@ TEST_CASE("S3 φ = 0.62 frictionless k_n = 1e4 at γ̂ = 1: the long step matche
   CaseSpec s;
   s.name = "S3 φ = 0.62 frictionless, k_n = 1e4, γ̂ = 1";
   s.scene_file = "frictionless.toml";
-  s.state = {kBox, "particles.volume_fraction=0.62", "contact.kn=1e4", "flow.shear_rate=1"};
+  // min_gap 0.01 = h_r: the generator cannot open every gap to the default 0.02 at φ = 0.62 in this box.
+  s.state = {kBox, "particles.volume_fraction=0.62", "particles.min_gap=0.01", "contact.kn=1e4", "flow.shear_rate=1"};
   s.long_step = kStiffLong;
   s.eta_tolerance = 0.05;
   require_all(s);
@@ -80,6 +81,10 @@ TEST_CASE("S5 k_n = 1e5 φ = 0.57 log decay at γ̂ = 10: measured and reported 
   s.state = {kBox, "contact.kn=1e5", "flow.shear_rate=10"};
   s.long_step = kStiffLong;
   s.eta_tolerance = 0.05;
+  // One strain unit and three windows, not two and four: at k_n = 1e5 the long step takes about 3200 steps per
+  // strain, and the full protocol alone took 14 of the label's 45 minutes.
+  s.strain = 1.0;
+  s.window_starts = {0.4, 0.6, 0.8};
   const CaseResult result = run_case(s);
   const std::vector<Condition> conditions = judge(result, 0.01);
   print(result, conditions);
