@@ -5,11 +5,13 @@
 #pragma once
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -355,10 +357,17 @@ inline std::vector<Condition> judge(const CaseResult& c, double h_r) {
     const double gap = in != 0 ? (in - dissipated - stored_change) / in : 1.0;
     const double solve_gap = in != 0 ? L.imbalance / in : 1.0;
     const bool pass = std::abs(gap) <= 0.02 && L.negative_slips == 0 && L.time > 0;
+    // For context, not a condition: how often the resolved step's sliding contacts do negative work.
+    long resolved_negative = 0, resolved_sliding = 0;
+    for (const Series& w : c.resolved_windows) {
+      resolved_negative += w.negative_slips;
+      resolved_sliding += w.sliding_contact_steps;
+    }
     out.push_back({"5 energy balance ≤ 2 %, slip work ≥ 0",
                    "in − dissipated − ΔE_stored = " + fmt(100 * gap, 3) + " % of input (solve's own split " +
                        fmt(100 * solve_gap, 2) + " %); negative slip " + std::to_string(L.negative_slips) + " of " +
-                       std::to_string(L.sliding_contact_steps) + " sliding contact-steps",
+                       std::to_string(L.sliding_contact_steps) + " sliding contact-steps (resolved windows " +
+                       std::to_string(resolved_negative) + " of " + std::to_string(resolved_sliding) + ")",
                    pass});
   }
   // 6. No oscillation.
