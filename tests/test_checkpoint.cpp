@@ -85,10 +85,14 @@ std::string fresh_directory(const std::string& name) {
 
 TEST_CASE("SIGKILL at a random moment, then a restart, reproduces the uninterrupted run bitwise", "[checkpoint]") {
   // The default step, the error-controlled step (whose next dt the checkpoint carries) and the consistent
-  // contact step (whose Newton starts from the checkpointed velocity).
-  const std::vector<std::string> settings = GENERATE(std::vector<std::string>{},
-                                                     std::vector<std::string>{"time.tolerance=0.05"},
-                                                     std::vector<std::string>{"time.contact_step=consistent"});
+  // contact step (whose Newton starts from the checkpointed velocity; at this scene's 10⁻² it stops within
+  // 0.03 strain, docs/known-problems.md, so it runs at 3·10⁻³ over 0.3 strain). The error controller takes
+  // small steps once contacts form (docs/known-problems.md): 0.1 strain keeps it to seconds.
+  const std::vector<std::string> settings = GENERATE(
+      std::vector<std::string>{},
+      std::vector<std::string>{"time.tolerance=0.05", "flow.strain=0.1", "flow.steady_from=0.05",
+                               "output.snapshot_every=0.02"},
+      std::vector<std::string>{"time.contact_step=consistent", "time.max_displacement=0.003", "flow.strain=0.3"});
   INFO("settings: " << (settings.empty() ? "default" : settings[0]));
   const std::string reference = fresh_directory("reference"), killed = fresh_directory("killed");
   REQUIRE(wait_exit(start_run(reference, settings)) == 0);
