@@ -18,6 +18,7 @@
 
 #include "binary_runner.hpp"
 #include "io/scan_file.hpp"
+#include "scan_support.hpp"
 
 namespace fs = std::filesystem;
 using namespace stribeck;
@@ -26,46 +27,13 @@ using stribeck::testing::run_stribeck;
 
 namespace {
 
-// N = 40 at φ = 0.3, 0.02 strain units: a point takes a fraction of a second.
-const char* kTinyScene = R"([particles]
-count = 40
-volume_fraction = 0.3
-[flow]
-shear_rate = 0.1
-strain = 0.02
-steady_from = 0.0
-[output]
-sample_every = 0.005
-snapshot_every = 0.01
-[lubrication]
-[repulsion]
-)";
-
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("stribeck_test_scan_cases_" + name + "_" + std::to_string(getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
+// A temporary directory of this file's tests.
+struct TempDir : testing::TempDir {
+  explicit TempDir(const std::string& name) : testing::TempDir("stribeck_test_scan_cases_", name) {}
 };
-
-void write_file(const fs::path& path, const std::string& text) {
-  fs::create_directories(path.parent_path());
-  std::ofstream out(path);
-  out << text;
-}
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::kTinyScene;
+using testing::read_file;
+using testing::write_file;
 
 // A scan file with the tiny scene beside it, its output in dir/out.
 fs::path make_scan(const fs::path& dir, const std::string& body) {
