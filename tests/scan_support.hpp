@@ -1,13 +1,15 @@
 // What the scan tests share: a scene whose points take a fraction of a second, a temporary directory that
-// cleans up after itself, and whole-file reads and writes.
+// cleans up after itself, whole-file reads and writes, and scan.csv as rows.
 #pragma once
 
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace stribeck::testing {
 
@@ -50,6 +52,30 @@ inline std::string read_file(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// scan.csv as rows of column → cell (the tables quote only messages, which come last, so a split on ',' serves).
+inline std::vector<std::map<std::string, std::string>> read_csv(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, std::string>> rows;
+  auto cells = [](const std::string& l) {
+    std::vector<std::string> out;
+    std::stringstream s(l);
+    std::string cell;
+    while (std::getline(s, cell, ',')) out.push_back(cell);
+    if (!l.empty() && l.back() == ',') out.push_back("");
+    return out;
+  };
+  if (std::getline(in, line)) header = cells(line);
+  while (std::getline(in, line)) {
+    const auto c = cells(line);
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < header.size() && i < c.size(); ++i) row[header[i]] = c[i];
+    rows.push_back(row);
+  }
+  return rows;
 }
 
 }  // namespace stribeck::testing

@@ -8,6 +8,7 @@
 #include "engine/simulation.hpp"
 #include "physics/repulsion.hpp"
 #include "both_backends.hpp"
+#include "test_support.hpp"
 
 using namespace stribeck;
 
@@ -26,11 +27,7 @@ Relaxation relax(double tolerance, double end_time, SolverBackend backend) {
   scene.interactions.set("repulsion", law);
   scene.time.tolerance = tolerance;
   const double h_start = 0.03;
-  Configuration c;
-  c.box = Vec3(40, 40, 40);
-  c.positions = {Vec3(10, 20, 20), Vec3(12 + h_start, 20, 20)};
-  c.radii = {1.0, 1.0};
-  Simulation sim(scene, c);
+  Simulation sim(scene, testing::two_spheres(h_start));
   sim.set_shear_rate(0.0);
   auto gap = [&] { return sim.positions()[1].x() - sim.positions()[0].x() - 2.0; };
   Relaxation out;

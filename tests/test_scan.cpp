@@ -64,28 +64,7 @@ std::string status_of(const fs::path& point) {
   return nlohmann::json::parse(in).value("status", "");
 }
 
-std::vector<std::map<std::string, std::string>> read_csv(const fs::path& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::vector<std::string> header;
-  std::vector<std::map<std::string, std::string>> rows;
-  auto cells = [](const std::string& l) {  // our tables quote only messages, which come last
-    std::vector<std::string> out;
-    std::stringstream s(l);
-    std::string cell;
-    while (std::getline(s, cell, ',')) out.push_back(cell);
-    if (!l.empty() && l.back() == ',') out.push_back("");
-    return out;
-  };
-  if (std::getline(in, line)) header = cells(line);
-  while (std::getline(in, line)) {
-    const auto c = cells(line);
-    std::map<std::string, std::string> row;
-    for (std::size_t i = 0; i < header.size() && i < c.size(); ++i) row[header[i]] = c[i];
-    rows.push_back(row);
-  }
-  return rows;
-}
+using testing::read_csv;
 
 using Times = std::map<std::string, fs::file_time_type>;
 Times summary_times(const fs::path& output) {
