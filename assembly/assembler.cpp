@@ -147,6 +147,13 @@ void Assembler::relinearise(const std::vector<double>& radii, const Eigen::Vecto
 // at the end of the step), so a Newton line search can follow it (Simulation::newton). Everything but the
 // normal laws is linear in V and already assembled, so r is the assembled residual b - A V with each law's
 // linearisation swapped for its value: one product and one law evaluation per pair.
+Vector12 Assembler::normal_law_correction(std::size_t c, std::size_t p, const PairGeometry& at, const Vector12& b_law,
+                                          const Vector12& b_at, double rate) const {
+  const PairResponse& lin = responses_[c][p];
+  const double linearised = lin.normal_force - (params_.implicit ? params_.dt * lin.normal_stiffness * rate : 0.0);
+  return law_ahead(c, p, at).normal_force * b_at - linearised * b_law;
+}
+
 Eigen::VectorXd Assembler::exact_residual(const Eigen::VectorXd& velocity) const {
   Eigen::VectorXd r(velocity.size());
   pattern_.matrix().multiply(velocity.data(), r.data());
@@ -157,12 +164,8 @@ Eigen::VectorXd Assembler::exact_residual(const Eigen::VectorXd& velocity) const
     const Vector12 b_law = normal_operator(law_direction_[p]), b_at = normal_operator(at.n);
     const double rate = b_law.dot(v);
     Vector12 f = Vector12::Zero();
-    for (std::size_t c = 0; c < components_.size(); ++c) {
-      const PairResponse& lin = responses_[c][p];
-      if (lin.has_resistance) continue;
-      const double linearised = lin.normal_force - (params_.implicit ? params_.dt * lin.normal_stiffness * rate : 0.0);
-      f += law_ahead(c, p, at).normal_force * b_at - linearised * b_law;
-    }
+    for (std::size_t c = 0; c < components_.size(); ++c)
+      if (!responses_[c][p].has_resistance) f += normal_law_correction(c, p, at, b_law, b_at, rate);
     r.segment<6>(6 * pairs_[p].i) += f.head<6>();
     r.segment<6>(6 * pairs_[p].j) += f.tail<6>();
   }

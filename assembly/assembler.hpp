@@ -129,6 +129,11 @@ class Assembler {
   PairGeometry ahead(std::size_t p, const Vector12& v, bool exact_geometry) const;
   // Component c's law at that position, with a copy of the pair's history.
   PairResponse law_ahead(std::size_t c, std::size_t p, const PairGeometry& at) const;
+  // Component c's normal law at `at` (the end of the step) minus its linearisation in the assembled system, as a
+  // generalised force of pair p: what turns the linear residual into the exact one. b_law, b_at: the normal
+  // operators along the assembled law direction and at `at`; rate = b_law · (V + V_aff).
+  Vector12 normal_law_correction(std::size_t c, std::size_t p, const PairGeometry& at, const Vector12& b_law,
+                                 const Vector12& b_at, double rate) const;
   // A pair's generalised force: its normal laws' force along law_direction_, the tangential force on the
   // contact point at x^n.
   Vector12 law_force(std::size_t p, double normal_force, const Vec3& tangential_force) const;

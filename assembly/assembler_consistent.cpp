@@ -175,8 +175,7 @@ Assembler::ConsistentResidual Assembler::consistent_residual(const Eigen::Vector
     for (std::size_t c = 0; c < components_.size(); ++c) {
       const PairResponse& lin = responses_[c][p];
       if (lin.has_resistance) continue;
-      const double linearised = lin.normal_force - dt * lin.normal_stiffness * rate;
-      f += law_ahead(c, p, at).normal_force * b_at - linearised * b_law;
+      f += normal_law_correction(c, p, at, b_law, b_at, rate);  // the consistent step is implicit
       if (static_cast<int>(c) != friction_component_) continue;
       const Vec3 trial = trial_spring(p, v);
       Vec3 linearised_friction = lin.tangential_force + lin.tangential_tangent * (trial - histories_[p].spring);
