@@ -1,5 +1,6 @@
 #include "assembly/assembler.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -21,21 +22,25 @@ Vector12 sliding_coupling_force(const PairGeometry& g, const Vec3& law_n, const 
 }  // namespace
 
 Assembler::Assembler(std::vector<const PairInteraction*> components) : components_(std::move(components)) {
+  history_slot_.assign(components_.size(), -1);
   for (std::size_t c = 0; c < components_.size(); ++c) {
-    any_history_ = any_history_ || components_[c]->has_history();
+    if (components_[c]->has_history()) history_slot_[c] = static_cast<int>(history_components_++);
     if (friction_component_ < 0 && components_[c]->spring_stiffness() > 0) friction_component_ = static_cast<int>(c);
   }
   responses_.resize(components_.size());
 }
 
 void Assembler::set_pairs(int n_particles, const std::vector<IndexPair>& pairs, bool pattern_changed) {
-  if (any_history_) {
-    // Both lists are sorted: one merge carries every surviving pair's spring over.
-    std::vector<ContactHistory> carried(pairs.size());
+  if (history_components_ > 0) {
+    // Both lists are sorted: one merge carries every surviving pair's histories over.
+    const std::size_t H = history_components_;
+    std::vector<PairHistory> carried(pairs.size() * H);
     std::size_t old = 0;
     for (std::size_t p = 0; p < pairs.size(); ++p) {
       while (old < pairs_.size() && pairs_[old] < pairs[p]) ++old;
-      if (old < pairs_.size() && pairs_[old] == pairs[p]) carried[p] = histories_[old];
+      if (old < pairs_.size() && pairs_[old] == pairs[p])
+        std::copy_n(histories_.begin() + static_cast<std::ptrdiff_t>(old * H), H,
+                    carried.begin() + static_cast<std::ptrdiff_t>(p * H));
     }
     histories_.swap(carried);
   }
@@ -64,6 +69,35 @@ void Assembler::update_geometry(const LeesEdwardsBox& box, const std::vector<Vec
   }
 }
 
+PairHistory& Assembler::history_of(std::size_t c, std::size_t p, PairHistory& scratch) {
+  if (history_slot_[c] < 0) return scratch;
+  return histories_[p * history_components_ + static_cast<std::size_t>(history_slot_[c])];
+}
+
+PairHistory Assembler::history_copy(std::size_t c, std::size_t p) const {
+  const PairHistory* h = history(c, p);
+  return h ? *h : PairHistory{};
+}
+
+const PairHistory* Assembler::history(std::size_t c, std::size_t p) const {
+  if (history_slot_[c] < 0) return nullptr;
+  return &histories_[p * history_components_ + static_cast<std::size_t>(history_slot_[c])];
+}
+
+PairStatus Assembler::status(std::size_t p) const {
+  PairStatus out;
+  for (std::size_t c = 0; c < components_.size(); ++c) {
+    const PairHistory* h = history(c, p);
+    if (!h) continue;
+    const PairStatus s = components_[c]->status(*h);
+    if (!s.in_contact) continue;
+    if (!out.in_contact) out.mu = s.mu;
+    out.in_contact = true;
+    out.sliding = out.sliding || s.sliding;
+  }
+  return out;
+}
+
 Vector12 Assembler::law_force(std::size_t p, double normal_force, const Vec3& tangential_force) const {
   return generalised_force(geometry_[p], 0.0, tangential_force) + normal_force * normal_operator(law_direction_[p]);
 }
@@ -78,18 +112,17 @@ Vector12 Assembler::gather(std::size_t p, const Eigen::VectorXd& v) const {
 void Assembler::assemble(const AssemblyParameters& params, const std::vector<double>& radii,
                          const Eigen::VectorXd& previous, const Eigen::VectorXd* external) {
   params_ = params;
-  ContactHistory scratch;  // for scenes without a history-carrying component
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
     const PairGeometry& g = geometry_[p];
     const PairKinematics before = pair_kinematics(g, gather(p, previous) + affine_velocity(g.d, params.shear_rate));
-    ContactHistory& hist = any_history_ ? histories_[p] : scratch;
     for (std::size_t c = 0; c < components_.size(); ++c) {
-      responses_[c][p] = components_[c]->evaluate(g, before, params.dt, hist);
+      PairHistory scratch;  // for a component without history
+      responses_[c][p] = components_[c]->evaluate(g, before, params.dt, history_of(c, p, scratch));
       if (!params.implicit_sliding) responses_[c][p].tangential_per_normal.setZero();
     }
     law_direction_[p] = g.n;
   }
-  if (any_history_) start_histories_ = histories_;
+  start_histories_ = histories_;
   build_system(radii, external);
 }
 
@@ -114,7 +147,7 @@ PairGeometry Assembler::ahead(std::size_t p, const Vector12& v, bool exact_geome
 }
 
 PairResponse Assembler::law_ahead(std::size_t c, std::size_t p, const PairGeometry& at) const {
-  ContactHistory copy = any_history_ ? histories_[p] : ContactHistory{};
+  PairHistory copy = history_copy(c, p);
   return components_[c]->evaluate(at, PairKinematics{}, params_.dt, copy);
 }
 
@@ -296,7 +329,7 @@ Vector12 Assembler::end_of_step_force(std::size_t c, std::size_t p, const Eigen:
 }
 
 int Assembler::advance_histories(const Eigen::VectorXd& velocity) {
-  if (!any_history_) return 0;
+  if (history_components_ == 0) return 0;
   int changed = 0;
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
     const PairGeometry& g = geometry_[p];
@@ -304,45 +337,39 @@ int Assembler::advance_histories(const Eigen::VectorXd& velocity) {
     PairKinematics solved = pair_kinematics(g, v);
     solved.normal = normal_operator(law_direction_[p]).dot(v);  // the normal law's own linearisation
     for (std::size_t c = 0; c < components_.size(); ++c)
-      if (components_[c]->has_history() &&
-          components_[c]->advance(g, solved, params_.dt, responses_[c][p], histories_[p]))
-        ++changed;
+      if (history_slot_[c] >= 0) {
+        PairHistory scratch;
+        if (components_[c]->advance(g, solved, params_.dt, responses_[c][p], history_of(c, p, scratch))) ++changed;
+      }
   }
   return changed;
 }
 
 void Assembler::restart_step_keeping_states() {
-  for (std::size_t p = 0; p < histories_.size(); ++p) {
-    const bool sliding = histories_[p].sliding;
-    histories_[p] = start_histories_[p];
-    histories_[p].sliding = sliding;
-  }
+  for (std::size_t p = 0; p < pairs_.size(); ++p)
+    for (std::size_t c = 0; c < components_.size(); ++c) {
+      if (history_slot_[c] < 0) continue;
+      const std::size_t k = p * history_components_ + static_cast<std::size_t>(history_slot_[c]);
+      PairHistory start = start_histories_[k];
+      components_[c]->keep_stick_slip(histories_[k], start);
+      histories_[k] = start;
+    }
 }
 
 void Assembler::save_histories(ArchiveWriter& out) const {
-  std::vector<Vec3> springs;
-  std::vector<double> states;
-  for (const ContactHistory& h : histories_) {
-    springs.push_back(h.spring);
-    states.push_back(h.in_contact);
-    states.push_back(h.sliding);
-    states.push_back(h.mu);
-  }
-  out.put(springs);
-  out.put(states);
+  std::vector<double> slots;
+  slots.reserve(histories_.size() * PairHistory::slots);
+  for (const PairHistory& h : histories_) slots.insert(slots.end(), h.value.begin(), h.value.end());
+  out.put(slots);
 }
 
 void Assembler::restore_histories(ArchiveReader& in) {
-  const std::vector<Vec3> springs = in.get_vec3s();
-  const std::vector<double> states = in.get_doubles();
-  if (springs.size() != histories_.size() || states.size() != 3 * springs.size())
-    throw std::runtime_error("checkpoint: contact histories do not match the pair list");
-  for (std::size_t p = 0; p < springs.size(); ++p) {
-    histories_[p].spring = springs[p];
-    histories_[p].in_contact = states[3 * p] != 0;
-    histories_[p].sliding = states[3 * p + 1] != 0;
-    histories_[p].mu = states[3 * p + 2];
-  }
+  const std::vector<double> slots = in.get_doubles();
+  if (slots.size() != histories_.size() * PairHistory::slots)
+    throw std::runtime_error("checkpoint: the pair histories do not match the pair list");
+  for (std::size_t k = 0; k < histories_.size(); ++k)
+    std::copy_n(slots.begin() + static_cast<std::ptrdiff_t>(k * PairHistory::slots), PairHistory::slots,
+                histories_[k].value.begin());
 }
 
 Eigen::VectorXd Assembler::apply_resistance(const std::vector<double>& radii, const Eigen::VectorXd& v) const {

@@ -79,6 +79,26 @@ class Assembler {
   double slip_mobility(std::size_t p) const;
   // Branch of each pair's friction law at the last linearisation.
   std::vector<FrictionBranch> friction_branches() const;
+  // The potential globalisation (docs/model.md §5.12; assembly/assembler_potential.cpp). With the Coulomb limits c
+  // frozen, the step is the stationary point of Φ(V) = ½ VᵀRV - b_hᵀV + (1/dt) Σ [U(δ_end) + ψ_c(ξ)], R and b_h the
+  // hydrodynamic resistance and load, U each law's energy at the end-of-step separation, ψ_c the capped spring
+  // energy; its gradient is minus the balance of consistent_residual with λ = spring_forces(V).
+  // Each pair's Coulomb limit at the end-of-step geometry V gives (0 without a friction component).
+  std::vector<double> coulomb_limits(const Eigen::VectorXd& velocity) const;
+  // Limits that linearise_consistent and spring_forces use instead of the end-of-step ones (empty: those).
+  // consistent_residual's friction residual keeps the end-of-step limits, so it measures the lag.
+  void freeze_coulomb_limits(std::vector<double> limits) { frozen_limits_ = std::move(limits); }
+  // Π_c(k_t ξ(V)) of every pair: the friction forces Φ's gradient holds.
+  std::vector<Vec3> spring_forces(const Eigen::VectorXd& velocity) const;
+  // Φ along V + α d, as a change from α = 0 summed term by term, so that its round-off is relative to the terms'
+  // changes. potential_line holds what does not depend on α; magnitude bounds |Φ|'s terms at α = 0.
+  struct PotentialLine {
+    double hydrodynamic_slope = 0, hydrodynamic_curvature = 0, laws_at_start = 0, magnitude = 0;
+  };
+  PotentialLine potential_line(const std::vector<double>& radii, const Eigen::VectorXd& velocity,
+                               const Eigen::VectorXd& direction, const Eigen::VectorXd* external) const;
+  double potential_change(const PotentialLine& line, const Eigen::VectorXd& velocity, const Eigen::VectorXd& direction,
+                          double alpha) const;
   // The converged step's springs: ξ = Π_c(k_t ξ_trial)/k_t with the Coulomb limit of the end of the step, sliding
   // where the trial spring exceeds it; contact and sliding flags follow.
   void accept_consistent(const Eigen::VectorXd& velocity);
@@ -102,13 +122,15 @@ class Assembler {
   int advance_histories(const Eigen::VectorXd& velocity);
   void restart_step_keeping_states();
   // Back to the start-of-step histories entirely: the step is redone at another dt.
-  void restore_start_histories() { if (any_history_) histories_ = start_histories_; }
+  void restore_start_histories() { histories_ = start_histories_; }
 
   std::size_t pair_count() const { return geometry_.size(); }
   const PairGeometry& geometry(std::size_t p) const { return geometry_[p]; }
   const std::vector<const PairInteraction*>& components() const { return components_; }
   const PairResponse& response(std::size_t c, std::size_t p) const { return responses_[c][p]; }
-  const ContactHistory* history(std::size_t p) const { return histories_.empty() ? nullptr : &histories_[p]; }
+  // Component c's history of pair p (nullptr when c keeps none), and what the components' histories say of the pair.
+  const PairHistory* history(std::size_t c, std::size_t p) const;
+  PairStatus status(std::size_t p) const;
   // (U_i, Ω_i, U_j, Ω_j) of the pair from a 6N vector.
   Vector12 gather(std::size_t p, const Eigen::VectorXd& v) const;
   // The pair's generalised force from component c at the end of the step, consistent with the solve:
@@ -139,7 +161,12 @@ class Assembler {
   Vector12 law_force(std::size_t p, double normal_force, const Vec3& tangential_force) const;
 
   std::vector<const PairInteraction*> components_;
-  bool any_history_ = false;
+  // Each component's place among those with history (-1: none); the histories are stored pair-major,
+  // history_components_ per pair.
+  std::vector<int> history_slot_;
+  std::size_t history_components_ = 0;
+  PairHistory& history_of(std::size_t c, std::size_t p, PairHistory& scratch);
+  PairHistory history_copy(std::size_t c, std::size_t p) const;
   BlockPattern pattern_;
   std::vector<IndexPair> pairs_;
   std::vector<PairGeometry> geometry_;
@@ -147,7 +174,7 @@ class Assembler {
   // re-linearisation the end-of-step direction the iterate predicts.
   std::vector<Vec3> law_direction_;
   std::vector<std::vector<PairResponse>> responses_;  // [component][pair]
-  std::vector<ContactHistory> histories_, start_histories_;
+  std::vector<PairHistory> histories_, start_histories_;
   // The consistent step: the index of the component with a tangential spring (-1 if none), and each pair's
   // linearised friction law at the last linearise_consistent.
   int friction_component_ = -1;
@@ -158,9 +185,17 @@ class Assembler {
   };
   std::vector<FrictionLinearisation> friction_lin_;
   Vec3 trial_spring(std::size_t p, const Vector12& v) const;  // ξ_n + dt S v, v with the affine part
+  Vec3 start_spring(std::size_t p) const;                     // ξ_n of the friction component
   double augmented_stiffness(std::size_t p, double kt) const;  // ρ of pair p
   PairKinematics closing_to(std::size_t p, const PairGeometry& at, const Eigen::VectorXd& predicted) const;
   double augmentation_ = 1;
+  std::vector<double> frozen_limits_;
+  CoulombLimit limit_at(std::size_t p, const PairGeometry& at) const;  // frozen, or at `at`
+  Eigen::VectorXd hydrodynamic_load(const Eigen::VectorXd* external) const;  // b_h: external + lubrication's F^E
+  struct PotentialTerms {
+    double value = 0, magnitude = 0;
+  };
+  PotentialTerms pair_energies(const Eigen::VectorXd& velocity, const Eigen::VectorXd& direction, double alpha) const;
   // The full Jacobian's part beyond the SPD matrix and the sliding coupling (geometric and negative normal
   // stiffness, on the pairs' translations), included in coupling_, and the velocity it was linearised at.
   CouplingMatrix correction_;

@@ -10,7 +10,12 @@ namespace stribeck {
 
 Vec3 Assembler::trial_spring(std::size_t p, const Vector12& v) const {
   const PairGeometry& g = geometry_[p];
-  return histories_[p].spring + params_.dt * (tangential_operator(g.n, g.ai, g.aj) * v);
+  return start_spring(p) + params_.dt * (tangential_operator(g.n, g.ai, g.aj) * v);
+}
+
+Vec3 Assembler::start_spring(std::size_t p) const {
+  const PairHistory* h = history(static_cast<std::size_t>(friction_component_), p);
+  return h ? components_[friction_component_]->spring(*h) : Vec3::Zero();
 }
 
 double Assembler::slip_mobility(std::size_t p) const {
@@ -58,7 +63,7 @@ int Assembler::stiff_secants(const Eigen::VectorXd& velocity, const Eigen::Vecto
     if (!(closing.normal < 0)) continue;
     for (std::size_t c = 0; c < components_.size(); ++c) {
       if (responses_[c][p].has_resistance) continue;
-      ContactHistory copy = any_history_ ? histories_[p] : ContactHistory{};
+      PairHistory copy = history_copy(c, p);
       const double secant = components_[c]->evaluate(at, closing, params_.dt, copy).normal_stiffness;
       if (secant > 2.0 * law_ahead(c, p, at).normal_stiffness) ++count;
     }
@@ -84,7 +89,7 @@ void Assembler::linearise_consistent(const std::vector<double>& radii, const Eig
       PairResponse& r = responses_[c][p];
       if (r.has_resistance) continue;
       // The law's value and tangent at the end-of-step separation, in the x^n form F - dt k b·(V + V_aff).
-      ContactHistory copy = any_history_ ? histories_[p] : ContactHistory{};
+      PairHistory copy = history_copy(c, p);
       const PairResponse law = components_[c]->evaluate(at, closing, dt, copy);
       r.normal_force = law.normal_force + dt * law.normal_stiffness * rate;
       r.normal_stiffness = law.normal_stiffness;
@@ -96,14 +101,14 @@ void Assembler::linearise_consistent(const std::vector<double>& radii, const Eig
       r.tangential_tangent.setZero();
       if (static_cast<int>(c) != friction_component_) continue;
       const double kt = components_[c]->spring_stiffness();
-      const CoulombLimit limit = components_[c]->coulomb_limit(at);
+      const CoulombLimit limit = limit_at(p, at);
       const double rho = augmented_stiffness(p, kt);
       FrictionLinearisation& f = friction_lin_[p];
       f.law = augmented_return(friction[p], trial_spring(p, v), g.n, limit.limit, kt, rho);
       f.rate = rate;
       f.coupling = 0;
       // λ' = constant + T (ξ_n + dt S V') + ŝ (c' - c): the spring part in the x^n form of the springs.
-      r.tangential_force = f.law.constant + f.law.tangent * histories_[p].spring;
+      r.tangential_force = f.law.constant + f.law.tangent * start_spring(p);
       r.tangential_tangent = f.law.tangent;
       if (full && f.law.branch == FrictionBranch::slip && law.normal_stiffness > 0 && limit.per_normal != 0) {
         // c' - c = (dc/dF_n)(F_n' - F_n) = -(dc/dF_n) dt k'_n (b·V' - rate): the implicit-sliding coupling's form.
@@ -178,7 +183,7 @@ Assembler::ConsistentResidual Assembler::consistent_residual(const Eigen::Vector
       f += normal_law_correction(c, p, at, b_law, b_at, rate);  // the consistent step is implicit
       if (static_cast<int>(c) != friction_component_) continue;
       const Vec3 trial = trial_spring(p, v);
-      Vec3 linearised_friction = lin.tangential_force + lin.tangential_tangent * (trial - histories_[p].spring);
+      Vec3 linearised_friction = lin.tangential_force + lin.tangential_tangent * (trial - start_spring(p));
       if (lin.tangential_per_normal.squaredNorm() > 0 && lin.normal_stiffness > 0)
         linearised_friction -= dt * lin.normal_stiffness * rate * lin.tangential_per_normal;
       f += generalised_force(g, 0.0, friction[p] - linearised_friction);
@@ -203,18 +208,11 @@ std::vector<FrictionBranch> Assembler::friction_branches() const {
 
 void Assembler::accept_consistent(const Eigen::VectorXd& velocity) {
   if (friction_component_ < 0) return;
-  const PairInteraction& contact = *components_[friction_component_];
-  const double kt = contact.spring_stiffness();
+  const auto c = static_cast<std::size_t>(friction_component_);
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
     const Vector12 v = gather(p, velocity) + affine_velocity(geometry_[p].d, params_.shear_rate);
-    const PairGeometry at = ahead(p, v, true);
-    const CoulombLimit limit = contact.coulomb_limit(at);
-    ContactHistory& h = histories_[p];
-    const Vec3 trial = trial_spring(p, v);
-    h.spring = return_mapping(trial, limit.limit, kt) / kt;
-    h.in_contact = at.h < contact.range(geometry_[p].ai, geometry_[p].aj);
-    // As in the linearised scheme, a contact without friction (μ = 0) counts as sliding.
-    h.sliding = h.in_contact && (limit.limit == 0 || kt * trial.norm() > limit.limit);
+    PairHistory scratch;
+    components_[c]->accept_spring(ahead(p, v, true), trial_spring(p, v), history_of(c, p, scratch));
   }
 }
 

@@ -17,8 +17,10 @@ namespace {
 // 3: contacts stick again after a slip reversal; a state saved before describes the other law.
 // 4: the recorder also carries the worst overlap of the run and of the open interval.
 // 5: a CRC-32 of every byte before it ends the file, so that a damaged checkpoint is refused, not resumed.
+// 6: the error controller's next step.
+// 7: each pair's history as its component's opaque slots.
 const std::string kMagicPrefix = "STRIBECK-CHECKPOINT-";
-const std::string kMagic = kMagicPrefix + "6";
+const std::string kMagic = kMagicPrefix + "7";
 using Checksum = std::uint32_t;
 
 // zlib reads a null buffer as a request for the initial value, and an empty container's data() may be null.

@@ -51,6 +51,12 @@ enum class ContactStep { linearised, consistent };
 // Waals' negative stiffness) applied by flexible GMRES on that factor. "spd": the SPD part alone, the Coulomb
 // limit lagged at the iterate (docs/model.md §5.12).
 enum class ConsistentJacobian { full, spd };
+// Consistent step: how Newton is kept on course (docs/model.md §5.12). "merit": semi-smooth Newton on (V, λ) with an
+// Armijo search on the residual's merit, as time.consistent_jacobian says; a search without decrease fails the
+// step. "switching": there the potential Newton takes over (the Coulomb limits lagged, each lagged step the minimum
+// of an incremental potential that every Newton direction of the SPD matrix descends, the limits updated to the
+// step's own) and hands back below a tenth of that error.
+enum class ConsistentGlobalisation { switching, merit };
 
 // How a step is taken: the scheme, its length, and the contact step's nonlinear iteration (docs/model.md §5).
 struct TimeSection {
@@ -81,6 +87,7 @@ struct TimeSection {
   ContactStep contact_step = ContactStep::linearised;
   double augmentation = 1.0;  // consistent step: ρ in units of the pair's drag per step, 1/(dt w_c)
   ConsistentJacobian consistent_jacobian = ConsistentJacobian::full;
+  ConsistentGlobalisation consistent_globalisation = ConsistentGlobalisation::switching;
 };
 
 // The interaction sections a scene names, each held as its physics component's own parameter struct

@@ -7,11 +7,9 @@
 
 #include <Eigen/Dense>
 #include <limits>
-#include <string>
 #include <vector>
 
 #include "assembly/assembler.hpp"
-#include "core/scene.hpp"
 #include "engine/stress.hpp"
 
 namespace stribeck {
@@ -37,19 +35,8 @@ struct EnergyRates {
 EnergyRates energy_rates(const Assembler& assembler, const Eigen::VectorXd& velocity, const std::vector<double>& radii,
                          const StressBreakdown& stress, double volume, double shear_rate);
 
-// The stored energy of the scene's conservative laws, a function of the pair gaps (and the springs' forces).
-class StoredEnergy {
- public:
-  explicit StoredEnergy(const Scene& scene) : scene_(scene) {}
-  // ∫_h^∞ F dh' of the law named like its component ("dlvo", "nondlvo", "vdw", "contact" normal part);
-  // 0 for lubrication and unknown names.
-  double pair_law(const std::string& component, double h, double ai, double aj) const;
-  // Σ over the assembler's pairs at its positions (the start of its step): every law, plus |F_t|²/(2 k_t) of
-  // each contact's spring force as assembled.
-  double total(const Assembler& assembler) const;
-
- private:
-  Scene scene_;
-};
+// The stored energy of the conservative laws at the assembler's pairs and positions (the start of its step): each
+// component's PairInteraction::stored_energy, the springs' |F_t|²/(2 k_t) of the forces as assembled included.
+double stored_energy(const Assembler& assembler);
 
 }  // namespace stribeck

@@ -31,11 +31,11 @@ Microstructure measure_microstructure(const Assembler& assembler, double asperit
   long sliding = 0;
   for (std::size_t p = 0; p < assembler.pair_count(); ++p) {
     add_sample(m.gap_pdf, kGapHistogram, assembler.geometry(p).h / asperity_height);
-    const ContactHistory* h = assembler.history(p);
-    if (!h || !h->in_contact) continue;
+    const PairStatus s = assembler.status(p);
+    if (!s.in_contact) continue;
     ++m.contacts;
-    if (h->sliding) ++sliding;
-    add_sample(m.mu_pdf, kMuHistogram, std::min(h->mu, kMuHistogram.hi * (1 - 1e-12)));
+    if (s.sliding) ++sliding;
+    add_sample(m.mu_pdf, kMuHistogram, std::min(s.mu, kMuHistogram.hi * (1 - 1e-12)));
   }
   to_density(m.gap_pdf, kGapHistogram);
   to_density(m.mu_pdf, kMuHistogram);

@@ -7,17 +7,13 @@
 #include <sstream>
 
 #include "engine/interactions.hpp"
+#include "engine/phase_clock.hpp"
 #include "engine/solver_factory.hpp"
 #include "engine/explicit_limit.hpp"
 #include "solver/flexible_gmres.hpp"
 #include "solver/line_search.hpp"
 
 namespace stribeck {
-
-namespace {
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-}  // namespace
 
 Simulation::Simulation(const Scene& scene, const Configuration& configuration)
     : scene_(scene),

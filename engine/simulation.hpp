@@ -49,6 +49,8 @@ struct StepReport {
   // time.contact_step = "consistent" (docs/model.md §5.12): the convergence measure of every Newton iterate, the last
   // being that of the step kept (the full residual as a velocity, relative to the velocity scale).
   std::vector<double> newton_residuals;
+  // Hand-overs from the merit Newton to the potential Newton (time.consistent_globalisation = "switching").
+  int globalisation_switches = 0;
   // time.tolerance > 0 (docs/model.md §5.13): the step's local error estimate over its allowance τ dt, and
   // how often the step was redone because it exceeded kErrorRejectRatio.
   double error_ratio = 0;
@@ -146,6 +148,14 @@ class Simulation {
   // time.contact_step = "consistent" (docs/model.md §5.12; engine/simulation_consistent.cpp): the whole step by
   // semi-smooth Newton. True when it converged and was kept; false when it is to be redone at report.dt.
   bool consistent_step(StepReport& report, const Eigen::VectorXd* external);
+  // Its Newton iterations from the iterate in velocity_ (engine/simulation_consistent.cpp, simulation_potential.cpp).
+  // Each leaves its last iterate in velocity_, clears report.newton_unconverged when converged, and otherwise says
+  // why not; the iterations of the step share time.newton_iterations. The merit Newton starts its friction
+  // forces from the predictor's or from the springs at velocity_, and says when its search failed; the potential
+  // Newton returns, unconverged without a failure, once the error is at most `hand_over`.
+  std::string consistent_merit_newton(StepReport& report, const Eigen::VectorXd* external, bool from_predictor,
+                                      bool& search_failed);
+  std::string consistent_potential_newton(StepReport& report, const Eigen::VectorXd* external, double hand_over);
   bool consistent() const { return contact_section(scene_) && scene_.time.contact_step == ContactStep::consistent; }
   // The velocity scale of the convergence measure: max(|V'|, γ̂, the largest external load over its drag).
   double consistent_velocity_scale(const Eigen::VectorXd& velocity) const;

@@ -7,6 +7,8 @@
 #include <limits>
 #include <sstream>
 
+#include "engine/consistent_measure.hpp"
+#include "engine/phase_clock.hpp"
 #include "engine/simulation.hpp"
 #include "solver/backtracking.hpp"
 
@@ -14,34 +16,6 @@ namespace stribeck {
 
 namespace {
 constexpr std::size_t kNonmonotoneMemory = 5;
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-// The residual as velocities: the force balance over the diagonal of the step's matrix, each friction law's
-// residual times its pair's slip mobility. Their largest entry is the convergence measure, their weighted
-// squares the merit m = Σ r²/D + Σ w_c |G|² (docs/model.md §5.12).
-struct Measured {
-  double largest = 0;
-  double merit = 0;
-};
-
-Measured measure(const Assembler& assembler, const Assembler::ConsistentResidual& r, const std::vector<double>& d) {
-  Measured out;
-  for (Eigen::Index i = 0; i < r.balance.size(); ++i) {
-    const double x = r.balance(i);
-    out.merit += x * x / d[i];
-    out.largest = std::max(out.largest, std::abs(x) / d[i]);
-  }
-  for (std::size_t p = 0; p < r.friction.size(); ++p) {
-    const double w = assembler.slip_mobility(p), g = r.friction[p].squaredNorm();
-    if (g == 0) continue;
-    out.merit += w * g;
-    out.largest = std::max(out.largest, w * std::sqrt(g));
-  }
-  if (!std::isfinite(out.merit)) out.largest = out.merit = std::numeric_limits<double>::infinity();
-  return out;
-}
-
 std::vector<Vec3> along(const std::vector<Vec3>& x, double alpha, const std::vector<Vec3>& dx) {
   std::vector<Vec3> out(x.size());
   for (std::size_t p = 0; p < x.size(); ++p) out[p] = x[p] + alpha * dx[p];
@@ -64,18 +38,52 @@ double Simulation::consistent_velocity_scale(const Eigen::VectorXd& velocity) co
 // converge (iterations out, a search that finds no decrease, GMRES short of its tolerance) is redone at half
 // the step; after kMaxRetries it stops the run.
 bool Simulation::consistent_step(StepReport& report, const Eigen::VectorXd* external) {
-  const TimeSection& settings = scene_.time;
-  const int max_iterations = settings.newton_iterations > 0 ? settings.newton_iterations : kConsistentIterations;
-  const double tolerance = settings.newton_tolerance;
-  const bool full = settings.consistent_jacobian == ConsistentJacobian::full;
   // The predictor: the linearised step about x^n as assemble() built it (docs/model.md §5.1-§5.4), from the last
   // step's velocity.
   solve_into(report);
   if (!report.solve.converged || !velocity_.allFinite()) velocity_ = previous_velocity_;
-  Eigen::VectorXd V = velocity_;
-  std::vector<Vec3> lambda = assembler_->assembled_friction(V);
   report.newton_residuals.clear();
   report.newton_unconverged = true;
+  const ConsistentGlobalisation globalisation = scene_.time.consistent_globalisation;
+  // Semi-smooth Newton on the merit, fast near the solution; where its search finds no decrease ("switching"),
+  // the potential Newton, which always descends, takes over from that iterate until the error is a tenth of where
+  // the merit stopped, and hands back.
+  std::string failure;
+  for (bool from_predictor = true;; from_predictor = false) {
+    bool search_failed = false;
+    failure = consistent_merit_newton(report, external, from_predictor, search_failed);
+    if (!report.newton_unconverged || !search_failed || globalisation == ConsistentGlobalisation::merit) break;
+    ++report.globalisation_switches;
+    failure = consistent_potential_newton(report, external, 0.1 * report.newton_residuals.back());
+    if (!report.newton_unconverged || !failure.empty()) break;
+  }
+  if (report.newton_unconverged) {
+    // Never kept unconverged: the step is redone from its start at half its length.
+    if (report.retries < kMaxRetries) {
+      velocity_ = previous_velocity_;
+      redo_step_at(report, 0.5 * report.dt);
+      return false;
+    }
+    std::ostringstream os;
+    os << "step " << step_ << ", strain " << strain_ << ": the consistent step did not converge (" << failure
+       << ", residual " << report.newton_residuals.back() << ") after " << report.retries
+       << " halvings of the step, at dt " << report.dt;
+    throw DivergenceError(os.str());
+  }
+  if (shorten_step(report)) return false;
+  check_step(report);
+  assembler_->accept_consistent(velocity_);
+  return true;
+}
+
+std::string Simulation::consistent_merit_newton(StepReport& report, const Eigen::VectorXd* external,
+                                                bool from_predictor, bool& search_failed) {
+  const TimeSection& settings = scene_.time;
+  const int max_iterations = settings.newton_iterations > 0 ? settings.newton_iterations : kConsistentIterations;
+  const double tolerance = settings.newton_tolerance;
+  const bool full = settings.consistent_jacobian == ConsistentJacobian::full;
+  Eigen::VectorXd V = velocity_;
+  std::vector<Vec3> lambda = from_predictor ? assembler_->assembled_friction(V) : assembler_->spring_forces(V);
   double last_change = std::numeric_limits<double>::infinity();
   std::vector<double> recent;  // merits of the last iterates, for the non-monotone search
   bool full_step = false;
@@ -95,7 +103,7 @@ bool Simulation::consistent_step(StepReport& report, const Eigen::VectorXd* exte
       report.newton_unconverged = false;
       break;
     }
-    if (iteration == max_iterations) {
+    if (report.newton_residuals.size() > static_cast<std::size_t>(max_iterations)) {
       failure = "ran out of " + std::to_string(max_iterations) + " iterations";
       break;
     }
@@ -155,6 +163,7 @@ bool Simulation::consistent_step(StepReport& report, const Eigen::VectorXd* exte
           report.newton_unconverged = false;
         } else {
           failure = "the line search found no decrease of the merit";
+          search_failed = true;
         }
         break;
       }
@@ -167,23 +176,7 @@ bool Simulation::consistent_step(StepReport& report, const Eigen::VectorXd* exte
     full_step = alpha == 1.0;
   }
   velocity_ = V;
-  if (report.newton_unconverged) {
-    // Never kept unconverged: the step is redone from its start at half its length.
-    if (report.retries < kMaxRetries) {
-      velocity_ = previous_velocity_;
-      redo_step_at(report, 0.5 * report.dt);
-      return false;
-    }
-    std::ostringstream os;
-    os << "step " << step_ << ", strain " << strain_ << ": the consistent step did not converge (" << failure
-       << ", residual " << report.newton_residuals.back() << ") after " << report.retries
-       << " halvings of the step, at dt " << report.dt;
-    throw DivergenceError(os.str());
-  }
-  if (shorten_step(report)) return false;
-  check_step(report);
-  assembler_->accept_consistent(velocity_);
-  return true;
+  return failure;
 }
 
 }  // namespace stribeck

@@ -674,6 +674,8 @@ Schema<TimeSection> time_schema() {
       real("augmentation", &T::augmentation, above(0)),
       choice("consistent_jacobian", &T::consistent_jacobian,
              {{"full", ConsistentJacobian::full}, {"spd", ConsistentJacobian::spd}}),
+      choice("consistent_globalisation", &T::consistent_globalisation,
+             {{"switching", ConsistentGlobalisation::switching}, {"merit", ConsistentGlobalisation::merit}}),
   };
   return s;
 }

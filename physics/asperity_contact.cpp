@@ -1,6 +1,7 @@
 #include "physics/asperity_contact.hpp"
 
 #include "physics/predicted_stiffness.hpp"
+#include "physics/return_mapping.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -18,8 +19,56 @@ void rotate_into_plane(Vec3& spring, const Vec3& n) {
 }
 }  // namespace
 
+// Slots 0–2 the spring, 3 and 4 the contact and sliding flags, 5 μ.
+TangentialSpring TangentialSpring::of(const PairHistory& h) {
+  TangentialSpring s;
+  s.spring = Vec3(h.value[0], h.value[1], h.value[2]);
+  s.in_contact = h.value[3] != 0;
+  s.sliding = h.value[4] != 0;
+  s.mu = h.value[5];
+  return s;
+}
+
+void TangentialSpring::store(PairHistory& h) const {
+  h.value = {spring.x(), spring.y(), spring.z(), in_contact ? 1.0 : 0.0, sliding ? 1.0 : 0.0, mu};
+}
+
+PairStatus AsperityContact::status(const PairHistory& h) const {
+  const TangentialSpring s = TangentialSpring::of(h);
+  return {s.in_contact, s.sliding, s.mu};
+}
+
+void AsperityContact::keep_stick_slip(const PairHistory& solved, PairHistory& start) const {
+  TangentialSpring s = TangentialSpring::of(start);
+  s.sliding = TangentialSpring::of(solved).sliding;
+  s.store(start);
+}
+
+// ∫_0^δ F_n dδ' of the normal law (docs/model.md §4.3) and the spring's |F_t|²/(2 k_t).
+double AsperityContact::stored_energy(const PairGeometry& g, const PairResponse& r) const {
+  return normal_contact_energy(p_.asperity_height - g.h, p_) + r.tangential_force.squaredNorm() / (2.0 * kt_);
+}
+
+void AsperityContact::accept_spring(const PairGeometry& at, const Vec3& trial, PairHistory& history) const {
+  TangentialSpring s = TangentialSpring::of(history);
+  const double limit = coulomb_limit(at).limit;
+  s.spring = return_mapping(trial, limit, kt_) / kt_;
+  s.in_contact = at.h < p_.asperity_height;
+  // As in the linearised scheme, a contact without friction (μ = 0) counts as sliding.
+  s.sliding = s.in_contact && (limit == 0 || kt_ * trial.norm() > limit);
+  s.store(history);
+}
+
 PairResponse AsperityContact::evaluate(const PairGeometry& g, const PairKinematics& previous, double dt,
-                                       ContactHistory& history) const {
+                                       PairHistory& slots) const {
+  TangentialSpring history = TangentialSpring::of(slots);
+  PairResponse r = respond(g, previous, dt, history);
+  history.store(slots);
+  return r;
+}
+
+PairResponse AsperityContact::respond(const PairGeometry& g, const PairKinematics& previous, double dt,
+                                      TangentialSpring& history) const {
   PairResponse r;
   const double delta = p_.asperity_height - g.h;
   // New-contact rule (docs/model.md §5.3): k'_n vanishes at δ = 0, so use the secant to the predicted deformation.
@@ -28,7 +77,7 @@ PairResponse AsperityContact::evaluate(const PairGeometry& g, const PairKinemati
   r.normal_stiffness = predicted_stiffness(force_at, g.h, g.h + dt * previous.normal, now.force, now.stiffness);
   r.normal_force = now.force;
   if (delta <= 0) {
-    history = ContactHistory{};
+    history = TangentialSpring{};
     return r;
   }
   history.in_contact = true;
@@ -59,8 +108,16 @@ PairResponse AsperityContact::evaluate(const PairGeometry& g, const PairKinemati
 }
 
 bool AsperityContact::advance(const PairGeometry& g, const PairKinematics& solved, double dt, const PairResponse& r,
-                              ContactHistory& history) const {
+                              PairHistory& slots) const {
+  TangentialSpring history = TangentialSpring::of(slots);
   if (!history.in_contact) return false;
+  const bool changed = advance_spring(g, solved, dt, r, history);
+  history.store(slots);
+  return changed;
+}
+
+bool AsperityContact::advance_spring(const PairGeometry& g, const PairKinematics& solved, double dt,
+                                     const PairResponse& r, TangentialSpring& history) const {
   const bool was_sliding = history.sliding;
   const double end_force = std::max(0.0, r.normal_force - dt * r.normal_stiffness * solved.normal);
   const double limit = history.mu * end_force;

@@ -15,6 +15,16 @@ struct AsperityContactParameters : NormalContactParameters, FrictionParameters {
   double spring_stiffness() const { return kt > 0 ? kt : kn / delta_c; }
 };
 
+// The contact's state in its PairHistory slots: the spring and what the run reports of it.
+struct TangentialSpring {
+  Vec3 spring{0, 0, 0};  // ξ_t
+  bool in_contact = false;
+  bool sliding = false;
+  double mu = 0;  // friction coefficient at the start of the step
+  static TangentialSpring of(const PairHistory& h);
+  void store(PairHistory& h) const;
+};
+
 class AsperityContact final : public PairInteraction {
  public:
   explicit AsperityContact(const AsperityContactParameters& p) : p_(p), kt_(p.spring_stiffness()) {}
@@ -23,14 +33,23 @@ class AsperityContact final : public PairInteraction {
   double range(double, double) const override { return p_.asperity_height; }
   bool has_history() const override { return true; }
   PairResponse evaluate(const PairGeometry& g, const PairKinematics& previous, double dt,
-                        ContactHistory& history) const override;
+                        PairHistory& history) const override;
   bool advance(const PairGeometry& g, const PairKinematics& solved, double dt, const PairResponse& r,
-               ContactHistory& history) const override;
+               PairHistory& history) const override;
+  PairStatus status(const PairHistory& h) const override;
+  void keep_stick_slip(const PairHistory& solved, PairHistory& start) const override;
+  double stored_energy(const PairGeometry& g, const PairResponse& r) const override;
   double spring_stiffness() const override { return kt_; }
   CoulombLimit coulomb_limit(const PairGeometry& at) const override;
+  Vec3 spring(const PairHistory& h) const override { return TangentialSpring::of(h).spring; }
+  void accept_spring(const PairGeometry& at, const Vec3& trial, PairHistory& history) const override;
   const AsperityContactParameters& parameters() const { return p_; }
 
  private:
+  PairResponse respond(const PairGeometry& g, const PairKinematics& previous, double dt,
+                       TangentialSpring& history) const;
+  bool advance_spring(const PairGeometry& g, const PairKinematics& solved, double dt, const PairResponse& r,
+                      TangentialSpring& history) const;
   AsperityContactParameters p_;
   double kt_;
 };

@@ -18,6 +18,18 @@ ForceLaw normal_contact_force(double delta, const NormalContactParameters& p) {
   return f;
 }
 
+double normal_contact_energy(double delta, const NormalContactParameters& p) {
+  if (delta <= 0) return 0.0;
+  if (p.normal == NormalLaw::linear) return 0.5 * p.kn * delta * delta;
+  return 0.4 * p.kn * p.delta_c * std::pow(delta / p.delta_c, 2.5);
+}
+
+double van_der_waals_energy(double h, const VanDerWaalsParameters& p) {
+  if (h >= p.range) return 0.0;
+  const double root = std::sqrt(p.epsilon);
+  return -p.strength / root * (std::atan((p.range - p.offset) / root) - std::atan((h - p.offset) / root));
+}
+
 ForceLaw van_der_waals(double h, const VanDerWaalsParameters& p) {
   ForceLaw f;
   if (h >= p.range) return f;

@@ -14,6 +14,8 @@ struct NormalContactParameters {
 
 // Force at deformation δ (> 0 in contact) and its stiffness dF/dδ; zero for δ <= 0.
 ForceLaw normal_contact_force(double delta, const NormalContactParameters& p);
+// ∫_0^δ F dδ': the energy the law stores at deformation δ; zero for δ <= 0.
+double normal_contact_energy(double delta, const NormalContactParameters& p);
 
 struct VanDerWaalsParameters {
   double strength = 1e-3;  // F_A
@@ -27,5 +29,7 @@ struct VanDerWaalsParameters {
 ForceLaw van_der_waals(double h, const VanDerWaalsParameters& p);
 // dF/dh of the attraction, for tests of the law itself.
 double van_der_waals_derivative(double h, const VanDerWaalsParameters& p);
+// ∫_h^{range} F dh': negative, attractive.
+double van_der_waals_energy(double h, const VanDerWaalsParameters& p);
 
 }  // namespace stribeck

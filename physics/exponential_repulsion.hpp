@@ -18,5 +18,7 @@ struct ExponentialRepulsionParameters {
 
 // F(h) = F0 exp(-(h-h0)/ℓ) on h0 < h < h_end, F0 below h0, 0 beyond; optionally times 2 ai aj/(ai+aj).
 ForceLaw exponential_repulsion(double h, double ai, double aj, const ExponentialRepulsionParameters& p);
+// ∫_h^{h_end} F dh' of the same law.
+double exponential_repulsion_energy(double h, double ai, double aj, const ExponentialRepulsionParameters& p);
 
 }  // namespace stribeck

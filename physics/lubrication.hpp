@@ -11,7 +11,7 @@ class Lubrication final : public PairInteraction {
   std::string name() const override { return "lubrication"; }
   StressGroup group() const override { return StressGroup::hydrodynamic; }
   double range(double ai, double aj) const override { return 0.5 * p_.cutoff * (ai + aj); }
-  PairResponse evaluate(const PairGeometry& g, const PairKinematics&, double, ContactHistory&) const override {
+  PairResponse evaluate(const PairGeometry& g, const PairKinematics&, double, PairHistory&) const override {
     PairResponse r;
     r.resistance = lubrication_scalars(g.ai, g.aj, g.h, p_);
     r.has_resistance = r.resistance.xa != 0;

@@ -3,6 +3,7 @@
 // or hydrodynamic resistance scalars. It never sees a matrix; assembly/ turns answers into blocks.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 
@@ -28,12 +29,20 @@ struct PairKinematics {
   Vec3 tangential{0, 0, 0};  // w = Q[(U_j - U_i) + n × (a_i Ω_i + a_j Ω_j)] (docs/model.md §4.4)
 };
 
-// Per-pair state kept across steps for components with history (the tangential spring).
-struct ContactHistory {
-  Vec3 spring{0, 0, 0};  // ξ_t
+// Per-pair state a component keeps across steps (a contact's tangential spring, say). The assembler stores one
+// per pair for each component with history, carries it over neighbour-list rebuilds and checkpoints it, without
+// reading it: the component that owns it lays out its slots.
+struct PairHistory {
+  static constexpr std::size_t slots = 6;
+  std::array<double, slots> value{};
+};
+
+// What a component's history says about its pair, for the run's microstructure (contact number, sliding
+// fraction, the μ histogram).
+struct PairStatus {
   bool in_contact = false;
   bool sliding = false;
-  double mu = 0;  // friction coefficient at the start of the step (for the μ histogram)
+  double mu = 0;  // friction coefficient at the start of the step
 };
 
 enum class StressGroup { hydrodynamic, contact, noncontact };
@@ -77,20 +86,33 @@ class PairInteraction {
   virtual StressGroup group() const = 0;
   // Largest surface gap at which the component acts for radii (ai, aj): sets the neighbour range.
   virtual double range(double ai, double aj) const = 0;
+  // True when the component keeps a PairHistory per pair; only then is one stored for it.
   virtual bool has_history() const { return false; }
-  // `previous` is the pair's relative motion over the last step (used to predict new contacts).
+  // `previous` is the pair's relative motion over the last step (used to predict new contacts). `history` is the
+  // pair's own for a component with history, scratch otherwise.
   virtual PairResponse evaluate(const PairGeometry& g, const PairKinematics& previous, double dt,
-                                ContactHistory& history) const = 0;
+                                PairHistory& history) const = 0;
   // After the solve: update the history with the solved motion. Returns true when the pair changed
   // between sticking and sliding (the fixed-point passes of docs/model.md §5.5 re-assemble while any does).
   virtual bool advance(const PairGeometry& g, const PairKinematics& solved, double dt, const PairResponse& r,
-                       ContactHistory& history) const {
+                       PairHistory& history) const {
     return false;
   }
+  virtual PairStatus status(const PairHistory&) const { return {}; }
+  // A fixed-point pass redoes the step from the start-of-step history `start` with the stick/slip state the last
+  // solve left in `solved` (docs/model.md §5.5).
+  virtual void keep_stick_slip(const PairHistory& solved, PairHistory& start) const {}
+  // The energy the conservative part of the law stores in the pair at its gap, ∫_h^∞ F dh', plus that of any
+  // spring in the response r (in F_r a): the energy budget's stored term. Zero for dissipative components.
+  virtual double stored_energy(const PairGeometry& g, const PairResponse& r) const { return 0.0; }
   // For the consistent step (docs/model.md §5.12): a component with a tangential spring reports its stiffness
   // k_t (> 0) and its Coulomb limit at the end-of-step geometry; the others report none.
   virtual double spring_stiffness() const { return 0.0; }
   virtual CoulombLimit coulomb_limit(const PairGeometry& at) const { return {}; }
+  // The spring ξ_t at the start of the step, and the converged step's: ξ = Π_c(k_t ξ_trial)/k_t with the Coulomb
+  // limit at the end-of-step geometry `at`, the contact and sliding states following.
+  virtual Vec3 spring(const PairHistory&) const { return Vec3::Zero(); }
+  virtual void accept_spring(const PairGeometry& at, const Vec3& trial, PairHistory& history) const {}
 };
 
 using InteractionPtr = std::unique_ptr<PairInteraction>;

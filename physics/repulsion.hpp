@@ -14,13 +14,16 @@ class ExponentialRepulsion final : public PairInteraction {
   StressGroup group() const override { return StressGroup::noncontact; }
   double range(double, double) const override { return p_.range; }
   PairResponse evaluate(const PairGeometry& g, const PairKinematics& previous, double dt,
-                        ContactHistory&) const override {
+                        PairHistory&) const override {
     const ForceLaw f = exponential_repulsion(g.h, g.ai, g.aj, p_);
     PairResponse r;
     r.normal_force = f.force;
     auto force_at = [&](double h) { return exponential_repulsion(h, g.ai, g.aj, p_).force; };
     r.normal_stiffness = predicted_stiffness(force_at, g.h, g.h + dt * previous.normal, f.force, f.stiffness);
     return r;
+  }
+  double stored_energy(const PairGeometry& g, const PairResponse&) const override {
+    return exponential_repulsion_energy(g.h, g.ai, g.aj, p_);
   }
 
  private:

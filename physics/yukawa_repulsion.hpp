@@ -28,13 +28,20 @@ class YukawaRepulsion final : public PairInteraction {
   StressGroup group() const override { return StressGroup::noncontact; }
   double range(double, double) const override { return p_.range; }
   PairResponse evaluate(const PairGeometry& g, const PairKinematics& previous, double dt,
-                        ContactHistory&) const override {
+                        PairHistory&) const override {
     const ForceLaw f = yukawa_repulsion(g.h, g.ai, g.aj, p_);
     auto force_at = [&](double h) { return yukawa_repulsion(h, g.ai, g.aj, p_).force; };
     PairResponse r;
     r.normal_force = f.force;
     r.normal_stiffness = predicted_stiffness(force_at, g.h, g.h + dt * previous.normal, f.force, f.stiffness);
     return r;
+  }
+  // ∫_h^{range} F dh' = U(h) - U(range): U shifted so that the stored energy does not jump at the cut.
+  double stored_energy(const PairGeometry& g, const PairResponse&) const override {
+    if (g.h >= p_.range) return 0.0;
+    YukawaParameters uncut = p_;
+    uncut.range = p_.range + 1.0;
+    return yukawa_energy(g.h, g.ai, g.aj, p_) - yukawa_energy(p_.range, g.ai, g.aj, uncut);
   }
 
  private:

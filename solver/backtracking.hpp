@@ -23,4 +23,11 @@ struct BacktrackingResult {
 BacktrackingResult backtrack(const std::function<double(double)>& merit, double merit0, double reference,
                              double sigma = 1e-4, int max_evaluations = 12);
 
+// Armijo backtracking on a potential Φ along a descent direction, from its change Δ(α) = Φ(x + α d) - Φ(x) and
+// slope0 = dΦ/dα(0) < 0: accepts the first α of the same sequence with Δ(α) ≤ σ α slope0 + allowance, allowance
+// ≥ 0 the round-off of Φ's terms. For a C¹ Φ such an α exists whatever the (SPD-preconditioned) descent direction;
+// result.merit is Δ(step).
+BacktrackingResult backtrack_descent(const std::function<double(double)>& change, double slope0, double allowance,
+                                     double sigma = 1e-4, int max_evaluations = 12);
+
 }  // namespace stribeck

@@ -92,7 +92,6 @@ inline Series advance(Simulation& sim, const Scene& scene, double until, const s
                       const std::string& state_prefix = "") {
   Series s;
   s.start_strain = sim.strain();
-  const StoredEnergy stored(scene);
   const double h_r = contact_section(scene) ? contact_section(scene)->asperity_height : 0.01;
   const int n = static_cast<int>(sim.radii().size());
   std::size_t next_save = 0;
@@ -131,7 +130,7 @@ inline Series advance(Simulation& sim, const Scene& scene, double until, const s
       r.contact_number = m.contact_number;
       r.sliding_fraction = m.sliding_fraction;
       // The budget of the previous step runs from its start to this step's start.
-      const double e_start = stored.total(a);
+      const double e_start = stored_energy(a);
       if (have_last) {
         s.input += last.input * last_dt;
         s.dissipation += last.dissipation() * last_dt;

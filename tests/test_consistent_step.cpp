@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "engine/interactions.hpp"
@@ -21,12 +22,14 @@ using namespace stribeck;
 namespace {
 
 // Two unit spheres without lubrication (self drag only, so that the balance has a closed form), k_n = 10³,
-// constant μ, the consistent step converged to 10⁻¹⁰ (its measure's round-off floor is about 2·10⁻¹¹ here).
+// constant μ, the consistent step converged to 10⁻¹⁰ (its measure's round-off floor is about 2·10⁻¹¹ here),
+// under each globalisation in turn (a section of the calling test for each).
 Scene pair_scene(double mu) {
   Scene scene = testing::contact_scene(FrictionLaw::constant, mu);
   scene.interactions.erase("lubrication");
   scene.time.contact_step = ContactStep::consistent;
   scene.time.newton_tolerance = 1e-10;
+  scene.time.consistent_globalisation = GENERATE(ConsistentGlobalisation::switching, ConsistentGlobalisation::merit);
   return scene;
 }
 
@@ -49,7 +52,7 @@ PairStep one_step(const Scene& scene, double gap, const Eigen::VectorXd& load) {
   out.velocity = sim.velocity();
   out.d0 = start.positions[1] - start.positions[0];
   out.d1 = sim.box().separation(sim.positions()[0], sim.positions()[1]).d;
-  const ContactHistory* h = sim.assembler().history(0);
+  const auto h = testing::contact_history(sim.assembler(), 0);
   REQUIRE(h);
   out.spring = h->spring;
   out.sliding = h->sliding;
@@ -301,6 +304,58 @@ TEST_CASE("the consistent step's Newton matrix is the derivative of its residual
   }
 }
 
+// The potential globalisation rests on one identity: with the Coulomb limits frozen, the balance of the step (the
+// friction forces the plain return mapping of the iterate) is minus the gradient of the step's potential Φ, so that
+// every direction of the SPD matrix descends Φ. Checked by central differences of Φ's change along directions, on
+// the sticking and the sliding contact and either side of the disc's edge, with the limit frozen below and above
+// the end-of-step one.
+TEST_CASE("the consistent step's potential: its slope along any direction is minus the balance, stick and slip",
+          "[contact][consistent][potential]") {
+  const double dt = 1e-3, gap = 0.01 - 2e-4;
+  PairAssembly pa(dt, gap);
+  Assembler& a = *pa.assembler;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  int sliding = 0, sticking = 0;
+  // Φ is C¹ but its curvature jumps at the disc's edge (slip speed ≈ 0.05 here), where a central difference
+  // straddling the edge errs by ε times the jump; the speeds stay clear of it.
+  for (double slip_speed : {0.0, 1e-3, 0.3, 2.0}) {
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(12);
+    v(0) = 0.02;
+    v(6) = -0.02;
+    v(1) = -0.5 * slip_speed;
+    v(7) = 0.5 * slip_speed;
+    v(5) = 0.01;
+    for (double lag : {0.7, 1.0, 1.3}) {
+      const std::vector<double> end_limits = a.coulomb_limits(v);
+      REQUIRE(end_limits[0] > 0);
+      a.freeze_coulomb_limits({lag * end_limits[0]});
+      const std::vector<Vec3> lambda = a.spring_forces(v);
+      a.linearise_consistent(pa.config.radii, v, lambda, nullptr, std::numeric_limits<double>::infinity(), false);
+      (a.friction_branches()[0] == FrictionBranch::slip ? sliding : sticking) += 1;
+      const Eigen::VectorXd r = a.consistent_residual(v, lambda).balance;
+      for (int trial = 0; trial < 3; ++trial) {
+        Eigen::VectorXd dir(12);
+        for (int i = 0; i < 12; ++i) dir(i) = g(rng);
+        const Assembler::PotentialLine line = a.potential_line(pa.config.radii, v, dir, nullptr);
+        // Small against the scales the laws vary on (the deformation over dt, the elastic range of the spring
+        // c/k_t over dt), large against the round-off of the stiff laws' energies: the gap r - a_i - a_j carries
+        // 10⁻¹⁶ r, which the Hertz energy at δ = 2·10⁻⁴ turns into 10⁻⁹ of Φ, 5·10⁻⁵ of the slope at this ε.
+        const double eps = 1e-5;
+        const double slope = (a.potential_change(line, v, dir, eps) - a.potential_change(line, v, dir, -eps)) / (2 * eps);
+        // The terms of r·d cancel in part; the tolerance is on their sum of magnitudes (about 10⁴ here).
+        const double size = r.cwiseProduct(dir).cwiseAbs().sum();
+        INFO("slip speed " << slip_speed << ", limit " << lag << " × the end-of-step one, direction " << trial
+                           << ": slope " << slope << ", -r·d " << -r.dot(dir) << ", Σ|r_i d_i| " << size);
+        CHECK(std::abs(slope + r.dot(dir)) <= 1e-7 * size);
+      }
+      a.freeze_coulomb_limits({});
+    }
+  }
+  CHECK(sliding > 0);
+  CHECK(sticking > 0);
+}
+
 // The linearised friction law is Newton's step on G(λ, ξ) = λ - Π_c((1 - ρ/k_t)λ + ρξ) = 0 for a fixed trial
 // spring: sticking it lands on k_t ξ at once, whatever λ; sliding, from a friction force of the right size turned
 // by θ off the solution, within O(θ²) (semi-smooth Newton on one contact), whatever ρ.
@@ -347,6 +402,7 @@ TEST_CASE("Newton on the consistent step converges quadratically near the soluti
   const Scene scene = read_scene(std::string(STRIBECK_SOURCE_DIR) + "/cases/paper/phi057_log_decay.toml",
                                  {"particles.configuration=" + data, "flow.shear_rate=10", "contact.kn=1e5",
                                   "time.dt=2.353e-6", "time.contact_step=consistent", "time.newton_tolerance=1e-8",
+                                  "time.consistent_globalisation=merit",
                                   "flow.strain=1", "flow.steady_from=0"});
   Simulation sim(scene, initial_configuration(scene));
   int checked = 0;

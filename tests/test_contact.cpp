@@ -68,8 +68,8 @@ TEST_CASE("a driven contact sticks below μF_n and slides above it with |F_t| ca
     for (int k = 0; k < 200; ++k) {
       sim.step();
       const Assembler& a = sim.assembler();
-      const ContactHistory* h = a.history(0);
-      REQUIRE(h != nullptr);
+      const auto h = testing::contact_history(a, 0);
+      REQUIRE(h.has_value());
       REQUIRE(h->in_contact);
       ft = kt * h->spring.norm();
       fn = a.end_of_step_force(c, 0, sim.velocity(), Assembler::ForcePart::normal).segment<3>(6).dot(a.geometry(0).n);
@@ -77,7 +77,7 @@ TEST_CASE("a driven contact sticks below μF_n and slides above it with |F_t| ca
       // Slip is the relative velocity of the contact points, w = S V (rotation included).
       slip = pair_kinematics(a.geometry(0), a.gather(0, sim.velocity()) ).tangential.norm();
     }
-    const ContactHistory* h = sim.assembler().history(0);
+    const auto h = testing::contact_history(sim.assembler(), 0);
     INFO("tangential load " << tangential_load << ", |F_t| " << ft << ", F_n " << fn << ", slip velocity " << slip);
     CHECK(worst_ratio <= 1.0 + 1e-9);  // the Coulomb cap holds at every step
     if (tangential_load < cap_of(mu, normal_load)) {
@@ -121,8 +121,8 @@ TEST_CASE("a contact with μ = 0 carries no tangential force, not even in its fi
     sim.set_shear_rate(0.0);
     sim.set_external_load(testing::squeeze_and_shear(load, shear));
     sim.step();
-    REQUIRE(sim.assembler().history(0)->in_contact);
-    CHECK(sim.assembler().history(0)->mu == 0.0);
+    REQUIRE(testing::contact_history(sim.assembler(), 0)->in_contact);
+    CHECK(testing::contact_history(sim.assembler(), 0)->mu == 0.0);
     const Vector12 ft = sim.assembler().end_of_step_force(contact_index(sim), 0, sim.velocity(),
                                                           Assembler::ForcePart::tangential);
     CHECK(ft.norm() == 0.0);
@@ -140,13 +140,13 @@ TEST_CASE("a sliding contact whose drive drops below μF_n sticks instead of cha
   sim.set_shear_rate(0.0);
   sim.set_external_load(testing::squeeze_and_shear(normal_load, 8.0));
   for (int k = 0; k < 100; ++k) sim.step();
-  REQUIRE(sim.assembler().history(0)->sliding);
+  REQUIRE(testing::contact_history(sim.assembler(), 0)->sliding);
   const double tangential_load = 3.0;
   sim.set_external_load(testing::squeeze_and_shear(normal_load, tangential_load));
   int reversals = 0;
   for (int k = 0; k < 100; ++k) reversals += sim.step().velocity_correlation < 0;
   const Assembler& a = sim.assembler();
-  const ContactHistory* h = a.history(0);
+  const auto h = testing::contact_history(a, 0);
   const double slip = pair_kinematics(a.geometry(0), a.gather(0, sim.velocity())).tangential.norm();
   const double fastest = sim.velocity().cwiseAbs().maxCoeff();
   const double fn = a.end_of_step_force(contact_index(sim), 0, sim.velocity(), Assembler::ForcePart::normal)
@@ -174,7 +174,7 @@ TEST_CASE("rotating a pair rigidly keeps |ξ_t| and keeps ξ_t in the tangent pl
     g.h = 0.009;
     g.r = 2.009;
     g.d = g.r * g.n;
-    ContactHistory h;
+    TangentialSpring h;
     const Vec3 any = testing::random_unit(rng);
     h.spring = 1e-7 * (any - any.dot(g.n) * g.n).normalized();  // well inside the Coulomb limit
     h.in_contact = true;
@@ -183,7 +183,10 @@ TEST_CASE("rotating a pair rigidly keeps |ξ_t| and keeps ξ_t in the tangent pl
     const Eigen::AngleAxisd rotation(0.3, testing::random_unit(rng));
     g.n = rotation * g.n;
     g.d = g.r * g.n;
-    contact.evaluate(g, PairKinematics{}, 1e-3, h);
+    PairHistory slots;
+    h.store(slots);
+    contact.evaluate(g, PairKinematics{}, 1e-3, slots);
+    h = TangentialSpring::of(slots);
     CHECK(h.spring.norm() == Approx(length).epsilon(1e-12));
     CHECK(std::abs(h.spring.dot(g.n)) < 1e-12 * length);
   }
@@ -205,8 +208,8 @@ TEST_CASE("a contact across the Lees–Edwards boundary accumulates the same ξ_
   const auto& pairs = sim.neighbours().pairs();
   REQUIRE(pairs.size() == 2);
   REQUIRE(sim.assembler().geometry(1).shift != 0);  // the second pair really is split by the boundary
-  const ContactHistory* a = sim.assembler().history(0);
-  const ContactHistory* b = sim.assembler().history(1);
+  const auto a = testing::contact_history(sim.assembler(), 0);
+  const auto b = testing::contact_history(sim.assembler(), 1);
   REQUIRE(a->in_contact);
   REQUIRE(b->in_contact);
   REQUIRE(a->spring.norm() > 0);

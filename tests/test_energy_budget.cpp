@@ -37,13 +37,12 @@ TEST_CASE("energy budget: a relaxing contact's stored energy, drag and their bal
   scene.time.dt = dt;
   Simulation sim(scene, two_spheres(Vec3(2 + h_r - delta0, 0, 0)));
   sim.set_shear_rate(0.0);
-  const StoredEnergy stored(scene);
   double delta = delta0, dissipated = 0, first_energy = 0;
   const int steps = 200;
   for (int n = 0; n < steps; ++n) {
     sim.step();
     const EnergyRates e = energy_rates(sim.assembler(), sim.velocity(), sim.radii(), sim.stress(), sim.box().volume(), 0.0);
-    const double energy = stored.total(sim.assembler());  // at the start of this step
+    const double energy = stored_energy(sim.assembler());  // at the start of this step
     CHECK(energy == Approx(0.5 * k * delta * delta).epsilon(1e-9));
     if (n == 0) first_energy = energy;
     delta /= 1 + 2 * k * dt;

@@ -93,7 +93,7 @@ TEST_CASE("a coupled sliding step balances forces with |F_t| = μ F_n at the end
       const double normal_load = 10.0 + 0.5 * step, tangential_load = 0.8 * normal_load;
       const Eigen::VectorXd load = testing::squeeze_and_shear(normal_load, tangential_load);
       sim.set_external_load(load);
-      const bool sliding_at_start = sim.assembler().history(0) && sim.assembler().history(0)->sliding;
+      const bool sliding_at_start = testing::contact_history(sim.assembler(), 0) && testing::contact_history(sim.assembler(), 0)->sliding;
       sim.step();
       const Assembler& a = sim.assembler();
       const Eigen::VectorXd& v = sim.velocity();
@@ -108,7 +108,7 @@ TEST_CASE("a coupled sliding step balances forces with |F_t| = μ F_n at the end
       worst_balance = std::max(worst_balance, total.norm() / load.norm());
       // Sliding through the step: the contact must also be closed at x^n (a contact that opened at the end of
       // the last step and closes again within this one has no spring and no friction in it).
-      if (!sliding_at_start || !a.history(0)->in_contact) continue;
+      if (!sliding_at_start || !testing::contact_history(a, 0)->in_contact) continue;
       ++sliding_steps;
       // F_n is the normal law's force, which Newton puts along the end-of-step direction, not n at x^n.
       const double fn = a.end_of_step_force(c, 0, v, Assembler::ForcePart::normal).segment<3>(6).norm();

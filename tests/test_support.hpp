@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <optional>
 #include <random>
 #include <stdexcept>
 
@@ -12,11 +13,19 @@
 #include "assembly/pair_block.hpp"
 #include "engine/interactions.hpp"
 #include "engine/simulation.hpp"
+#include "physics/asperity_contact.hpp"
 #include "core/vec.hpp"
 #include "core/scene.hpp"
 #include "physics/contact_laws.hpp"
 
 namespace stribeck::testing {
+
+// The asperity contact's state of pair p, read from its history slots; none when no component keeps a history.
+inline std::optional<TangentialSpring> contact_history(const Assembler& a, std::size_t p) {
+  for (std::size_t c = 0; c < a.components().size(); ++c)
+    if (const PairHistory* h = a.history(c, p)) return TangentialSpring::of(*h);
+  return std::nullopt;
+}
 
 inline Vec3 random_unit(std::mt19937_64& rng) {
   std::normal_distribution<double> g(0.0, 1.0);
