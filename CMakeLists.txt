@@ -82,6 +82,8 @@ target_link_options(stribeck_all INTERFACE "LINKER:--whole-archive" "$<TARGET_FI
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
 add_executable(stribeck ${APP_SOURCES})
 target_link_libraries(stribeck PRIVATE stribeck_all CLI11::CLI11)
+# Where a finished scan finds tools/plot_flow_curve.py when the binary is not installed (app/scan_picture.cpp).
+target_compile_definitions(stribeck PRIVATE STRIBECK_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tools")
 
 enable_testing()
 include(Catch)

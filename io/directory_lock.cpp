@@ -6,6 +6,8 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 
 namespace stribeck {
 
@@ -42,6 +44,22 @@ DirectoryLock::DirectoryLock(const std::string& directory, const std::string& fi
 
 DirectoryLock::~DirectoryLock() {
   if (fd_ >= 0) ::close(fd_);  // closing releases the flock
+}
+
+bool directory_lock_held_here(const std::string& directory, const std::string& file_name) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path lock = fs::canonical(fs::path(directory) / file_name, ec);
+  if (ec) return false;
+  std::ifstream in(lock);
+  long pid = 0;
+  if (!(in >> pid) || pid <= 0) return false;
+  const fs::path fds = "/proc/" + std::to_string(pid) + "/fd";
+  for (fs::directory_iterator it(fds, ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code link_ec;
+    if (fs::read_symlink(it->path(), link_ec) == lock) return true;
+  }
+  return false;
 }
 
 }  // namespace stribeck

@@ -27,3 +27,12 @@ class DirectoryLock {
 };
 
 }  // namespace stribeck
+
+namespace stribeck {
+
+// Whether a live process on this machine holds the lock `file_name` in `directory`: the PID the holder wrote
+// has the lock file open. Read from /proc, without touching the lock, so that asking can never refuse the
+// holder (a probe with flock would, were the holder starting at that moment).
+bool directory_lock_held_here(const std::string& directory, const std::string& file_name);
+
+}  // namespace stribeck

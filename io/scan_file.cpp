@@ -15,6 +15,7 @@
 #include <tuple>
 
 #include "io/scene_reader.hpp"
+#include "io/slurm_section.hpp"
 #include "io/toml_numbers.hpp"
 #include "io/user_path.hpp"
 
@@ -223,7 +224,7 @@ const std::vector<std::string>& scan_path_keys() {
 }
 
 const std::vector<std::string>& scan_file_keys() {
-  static const std::vector<std::string> keys{"base", "output", "jobs", "set", "grid", "zip", "case"};
+  static const std::vector<std::string> keys{"base", "output", "jobs", "set", "grid", "zip", "case", "slurm"};
   return keys;
 }
 
@@ -301,7 +302,7 @@ ScanFile parse_scan(const std::string& toml_text_in, const std::string& source, 
   for (const auto& [k, v] : top)
     if (!allowed.count(k))
       r.fail("unknown " + std::string(v->is_table() ? "section [" + k + "]" : "top-level key " + k) +
-             "; allowed: base, output, jobs, [set], [grid], [zip], [[case]]");
+             "; allowed: base, output, jobs, [set], [grid], [zip], [[case]], [slurm]");
 
   ScanFile scan;
   scan.source = source;
@@ -348,6 +349,10 @@ ScanFile parse_scan(const std::string& toml_text_in, const std::string& source, 
       r.fail("jobs = " + toml_text(jobs) + ": must be an integer from 1 to " + std::to_string(kMaxJobs));
     scan.jobs = static_cast<int>(jobs.as_integer());
   }
+
+  // [slurm] changes where the points run, never what they compute: it is no part of their scenes.
+  if (top.count("slurm")) scan.slurm = read_slurm_section(*top.at("slurm"), source);
+  apply_slurm_flags(scan.slurm, command_line.slurm, source);
 
   const std::vector<Entry> set = r.entries(root, "set"), grid = r.entries(root, "grid"), zip = r.entries(root, "zip");
   std::map<std::string, std::string> table_of;

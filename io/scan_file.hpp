@@ -11,6 +11,7 @@
 //   [grid]  "flow.shear_rate" = [0.1, 1.0]    # full product of these lists
 //   [zip]   "particles.seed" = [1, 2]         # equal-length lists varied together, one more grid axis
 //   [[case]] name = "ref"  "time.max_displacement" = 1e-4   # named settings, one more axis (the slowest)
+//   [slurm] partition = "short"  time = "04:00:00"  throttle = 8  # only for --slurm (io/slurm_settings.hpp)
 // Relative paths among those values (scan_path_keys()) are relative to the scan file, as base is.
 // The command line adds to it (ScanCommandLine): --set after [set], --output and --base in place of the file's.
 #pragma once
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "core/scene.hpp"
+#include "io/slurm_settings.hpp"
 
 namespace stribeck {
 
@@ -52,6 +54,7 @@ struct ScanCommandLine {
   std::vector<std::string> set;  // section.key=value, applied after [set]; a path is relative to the working directory
   std::string output;            // in place of the file's output when not empty
   std::string base;              // in place of the file's base when not empty; relative to the working directory
+  SlurmFlags slurm = {};         // in place of [slurm] keys (stribeck scan --slurm)
 };
 
 struct ScanFile {
@@ -59,6 +62,7 @@ struct ScanFile {
   std::string base;    // the scene file, resolved against the scan file's directory
   std::string output;
   int jobs = 1;
+  SlurmSettings slurm;  // [slurm] with the command line's flags applied; defaults without the section
   std::vector<std::string> varied_keys;  // [grid] keys, then [zip] keys, each in file order
   std::vector<ScanColumnKind> kinds;     // one per varied key
   std::vector<std::string> cases;        // the [[case]] names, in file order; empty without cases
