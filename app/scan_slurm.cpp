@@ -33,8 +33,9 @@ void common_lines(std::ostream& out, const ScanFile& scan, const SlurmScriptCont
   for (const std::string& line : s.sbatch_lines) out << "#SBATCH " << line << "\n";
 }
 
-std::string command_line(const SlurmScriptContext& context, const std::string& last) {
-  std::string line = "exec " + shell_quoted(context.binary) + " scan";
+// `launcher` runs the binary ("srun ..."), or is empty.
+std::string command_line(const SlurmScriptContext& context, const std::string& launcher, const std::string& last) {
+  std::string line = "exec " + (launcher.empty() ? "" : launcher + " ") + shell_quoted(context.binary) + " scan";
   for (const std::string& a : context.scan_arguments) line += " " + shell_quoted(a);
   return line + " " + last + "\n";
 }
@@ -82,12 +83,14 @@ std::string array_job_script(const ScanFile& scan, const SlurmSubmission& submis
       << "#SBATCH --cpus-per-task=" << s.cpus_per_point << "\n";
   if (!s.time.empty()) out << "#SBATCH --time=" << s.time << "\n";
   if (!s.memory_per_point.empty()) out << "#SBATCH --mem=" << s.memory_per_point << "\n";
-  // B: the batch shell alone, which exec makes the scan itself: it passes the signal on to the point's run,
-  // which checkpoints and stops, and the next submission resumes it.
-  out << "#SBATCH --signal=B:TERM@" << s.signal_seconds << "\n";
+  // To the job step, which is the scan itself: it passes the signal on to the point's run, which checkpoints
+  // and stops, and the next submission resumes it. So does `scancel --signal=TERM`; the batch shell is srun,
+  // which forwards a signal sent to it (scancel --batch) to the step as well.
+  out << "#SBATCH --signal=TERM@" << s.signal_seconds << "\n";
   common_lines(out, scan, context);
   out << "point=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " << shell_quoted((dir / "points.txt").string()) << ")\n"
-      << command_line(context, "--point \"$point\"");
+      << command_line(context, "srun --ntasks=1 --cpus-per-task=" + std::to_string(s.cpus_per_point),
+                      "--point \"$point\"");
   return out.str();
 }
 
@@ -102,7 +105,7 @@ std::string collect_job_script(const ScanFile& scan, const SlurmSubmission& subm
       << "#SBATCH --cpus-per-task=1\n";
   if (!scan.slurm.time.empty()) out << "#SBATCH --time=10\n";  // reading the points' summaries takes seconds
   common_lines(out, scan, context);
-  out << command_line(context, "--collect");
+  out << command_line(context, "", "--collect");
   return out.str();
 }
 

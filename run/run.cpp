@@ -141,13 +141,15 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
     const auto values = rec.close_interval(sim);  // on every rank: the recorders must stay identical
     if (out) write_sample(*out, sim, rec, values);
   };
-  long checkpointed_step = -1;
+  long checkpointed_step = resumed ? sim.steps() : -1;
+  double checkpointed_strain = sim.strain();
   auto checkpoint = [&] {
     // The results file first: a checkpoint that counts a snapshot the file has not flushed would, after a
     // SIGKILL, resume past a frame that is then lost (a snapshot and a checkpoint often share a step).
     if (out) out->flush();
     if (writer) write_checkpoint(scene, sim, rec, schedule);
     checkpointed_step = sim.steps();
+    checkpointed_strain = sim.strain();
   };
   g_signal = 0;
   auto old_int = std::signal(SIGINT, request_stop);
@@ -155,10 +157,15 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
   try {
     while (sim.strain() < scene.flow.strain) {
       if (g_signal) {
+        // No checkpoint here: a checkpoint makes the solver start afresh (Simulation::start_solver_afresh), which the
+        // uninterrupted run does only at its scheduled checkpoints, so a state saved at this step would resume
+        // on other round-off. The last scheduled checkpoint resumes bit for bit.
         outcome.signal = g_signal;
         outcome.message = std::string("stopped by ") + (g_signal == SIGINT ? "SIGINT" : "SIGTERM") + " at strain " +
-                          std::to_string(sim.strain()) + "; rerun the same command to resume from the checkpoint";
-        checkpoint();
+                          std::to_string(sim.strain()) + "; rerun the same command to " +
+                          (checkpointed_step >= 0 ? "resume from the checkpoint at strain " +
+                                                        std::to_string(checkpointed_strain)
+                                                  : "start again (no checkpoint yet)");
         break;
       }
       if (sim.steps() >= scene.time.max_steps)
