@@ -102,18 +102,29 @@ set(MPI_TEST_ENVIRONMENT "")
 if(STRIBECK_SANITIZE)
   set(MPI_TEST_ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
-catch_discover_tests(stribeck_tests TEST_SPEC "~[stability]~[petsc]" PROPERTIES LABELS unit)
-catch_discover_tests(stribeck_tests TEST_SPEC "[petsc]~[stability]" TEST_PREFIX "petsc:"
+catch_discover_tests(stribeck_tests TEST_SPEC "~[stability]~[petsc]~[slurm]" PROPERTIES LABELS unit)
+catch_discover_tests(stribeck_tests TEST_SPEC "[petsc]~[stability]~[slurm]" TEST_PREFIX "petsc:"
                      PROPERTIES LABELS unit ENVIRONMENT "${MPI_TEST_ENVIRONMENT}")
 
 # The same suite on another floating-point path: OpenBLAS picks its kernels by CPU, so CHOLMOD's
 # round-off differs between machines. Rerunning every unit test with the Nehalem (SSE-only) kernels
 # catches a test that depends on one machine's round-off, e.g. on the path of a chaotic many-body run.
-catch_discover_tests(stribeck_tests TEST_SPEC "~[stability]~[petsc]~[fuzz]" TEST_PREFIX "fp-path:"
+catch_discover_tests(stribeck_tests TEST_SPEC "~[stability]~[petsc]~[fuzz]~[slurm]" TEST_PREFIX "fp-path:"
                      PROPERTIES LABELS "unit;fp-path" ENVIRONMENT "OPENBLAS_CORETYPE=Nehalem")
 
 # Long runs: outside the default suite (ctest -L stability).
 catch_discover_tests(stribeck_tests TEST_SPEC "[stability]" TEST_PREFIX "stability:" PROPERTIES LABELS stability)
+
+# A scan through a real Slurm (ctest -L slurm; outside the default suite): a single-node cluster on this machine,
+# installed if missing and started under the build tree before the tests, stopped after them (needs root).
+set(SLURM_TEST_CLUSTER ${CMAKE_CURRENT_BINARY_DIR}/slurm-cluster)
+add_test(NAME slurm_cluster_start COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm/cluster.sh start ${SLURM_TEST_CLUSTER})
+add_test(NAME slurm_cluster_stop COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm/cluster.sh stop ${SLURM_TEST_CLUSTER})
+set_tests_properties(slurm_cluster_start PROPERTIES LABELS slurm FIXTURES_SETUP slurm_cluster TIMEOUT 600)
+set_tests_properties(slurm_cluster_stop PROPERTIES LABELS slurm FIXTURES_CLEANUP slurm_cluster TIMEOUT 60)
+catch_discover_tests(stribeck_tests TEST_SPEC "[slurm]" TEST_PREFIX "slurm:"
+                     PROPERTIES LABELS slurm FIXTURES_REQUIRED slurm_cluster TIMEOUT 900
+                     ENVIRONMENT "SLURM_CONF=${SLURM_TEST_CLUSTER}/slurm.conf")
 
 # Two MPI ranks give the serial η_r (ctest -L mpi); in the default suite.
 if(STRIBECK_PETSC)

@@ -4,4 +4,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh build
-cd build && ctest --output-on-failure --progress -LE "stability|bench" -j 2
+cd build && ctest --output-on-failure --progress -LE "stability|bench|slurm" -j 2
