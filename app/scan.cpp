@@ -14,6 +14,8 @@
 #include "app/scan_slurm.hpp"
 #include "app/scan_status.hpp"
 #include "app/scan_table.hpp"
+#include "io/directory_lock.hpp"
+#include "run/run.hpp"
 
 namespace stribeck {
 namespace {
@@ -100,6 +102,13 @@ int run_one_point(const ScanOptions& options, const ScanFile& scan, std::vector<
   if (point.state == PointState::kept) {
     std::cout << "already completed; nothing to do\n";
     return 0;
+  }
+  // Starting would clear the files of the run that is writing there (app/scan_points.cpp, launch).
+  std::error_code ec;
+  if (fs::is_directory(point.spec->directory, ec) && directory_lock_held_here(point.spec->directory, kRunLockFile)) {
+    std::cerr << "stribeck scan: " << scan.source << ": point " << k << " (" << point.spec->name
+              << ") is being run by another process; wait for it to end\n";
+    return 2;
   }
   install_scan_signal_handlers();
   const std::size_t failed = run_points(scan, points, {k}, 1, {});

@@ -110,3 +110,18 @@ TEST_CASE("docs/scenes.md lists exactly the keys a scan file takes, and the scan
     CHECK(section.find(option) != std::string::npos);
   }
 }
+
+TEST_CASE("docs/slurm.md lists exactly the keys of a [slurm] section", "[docs]") {
+  const std::string doc = read_text(std::string(STRIBECK_SOURCE_DIR) + "/docs/slurm.md");
+  const auto start = doc.find("\n## The [slurm] section\n");
+  REQUIRE(start != std::string::npos);
+  const std::string section = doc.substr(start, doc.find("\n## ", start + 1) - start);
+  std::set<std::string> documented;
+  const std::regex row(R"re(^\| `([a-z_]+)` \|)re");
+  std::istringstream lines(section);
+  for (std::string line; std::getline(lines, line);) {
+    std::smatch m;
+    if (std::regex_search(line, m, row)) documented.insert(m[1]);
+  }
+  CHECK(documented == std::set<std::string>(stribeck::slurm_keys().begin(), stribeck::slurm_keys().end()));
+}
