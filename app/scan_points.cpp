@@ -307,6 +307,11 @@ Point point_on_disk(const ScanPoint& spec) {
     // A directory of an earlier version, or a point whose scan was killed outright: the run's own word.
     p.status = summary->value("status", "failed");
     p.message = summary->value("message", "");
+  } else if (fs::exists(dir / "log.txt", ec)) {
+    // Started, but killed before anyone could write a word (SIGKILL, a node lost): resumable like an interruption.
+    p.status = "interrupted";
+    p.message = fs::exists(dir / kCheckpoint, ec) ? "killed without a record; its checkpoint stays"
+                                                  : "killed without a record, before its first checkpoint";
   }
   p.state = state_of_status(p.status);
   return p;
