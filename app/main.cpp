@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "app/convert.hpp"
 #include "app/friction_table.hpp"
 #include "app/scan.hpp"
 #include "run/run.hpp"
@@ -97,6 +98,8 @@ int main(int argc, char** argv) {
 
   stribeck::ScanOptions scan_options;
   auto* scan = stribeck::add_scan_subcommand(app, scan_options);
+  stribeck::ConvertOptions convert_options;
+  auto* convert = stribeck::add_convert_subcommand(app, convert_options);
 
   SplitArguments arguments = split_arguments(argc, argv);
   try {
@@ -110,6 +113,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (scan->parsed()) return stribeck::run_scan(scan_options);
+  if (convert->parsed()) return stribeck::run_convert(convert_options);
   stribeck::Scene scene;
   try {
     scene = stribeck::read_scene(scene_path, overrides);

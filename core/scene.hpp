@@ -20,6 +20,9 @@ struct ParticlesSection {
   unsigned long seed = 1;
   double min_gap = 0.02;               // smallest surface gap of the generated configuration (docs/model.md §1: 2 h_r)
   std::string configuration;           // optional file of "x y z radius" lines; box must then be given
+  // Not a key: φ of the particles in `configuration` once the reader has read it (0 = not read). With a
+  // configuration, volume_fraction does not apply, and the resolved scene says so next to it.
+  double configuration_volume_fraction = 0;
   // Optional checkpoint.bin of another run of the same particles: start from its state (positions,
   // velocities, contact springs, Lees–Edwards offset) with this scene's settings; strain counts from 0 again.
   std::string checkpoint;

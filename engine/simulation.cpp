@@ -26,6 +26,7 @@ Simulation::Simulation(const Scene& scene, const Configuration& configuration)
       a_(configuration.radii),
       shear_rate_(scene.flow.shear_rate),
       components_(make_interactions(scene)) {
+  box_.set_offset(configuration.lees_edwards_offset);  // a sheared state's images start where they were
   for (Vec3& p : x_) p = box_.wrap(p);
   velocity_ = Eigen::VectorXd::Zero(6 * static_cast<Eigen::Index>(x_.size()));
   const auto* components = &components_;

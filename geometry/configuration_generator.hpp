@@ -13,6 +13,10 @@ struct Configuration {
   Vec3 box{0, 0, 0};            // L_x, L_y, L_z
   std::vector<Vec3> positions;  // inside [0, L)^3
   std::vector<double> radii;
+  // A sheared state's Lees–Edwards image offset Δ in [0, L_x) (docs/model.md §2) and the strain it was taken at
+  // (a record only: a run starts its own strain at 0). A generated configuration has both 0.
+  double lees_edwards_offset = 0;
+  double strain = 0;
 };
 
 struct ConfigurationRequest {

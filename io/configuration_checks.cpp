@@ -1,8 +1,11 @@
 #include "io/configuration_checks.hpp"
 
+#include "geometry/lees_edwards_box.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <set>
 #include <utility>
 
 namespace stribeck {
@@ -39,11 +42,6 @@ struct CellGrid {
   }
 };
 
-double periodic_distance(const Vec3& box, const Vec3& xi, const Vec3& xj) {
-  Vec3 d = xj - xi;
-  for (int k = 0; k < 3; ++k) d[k] -= box[k] * std::round(d[k] / box[k]);
-  return d.norm();
-}
 
 }  // namespace
 
@@ -52,7 +50,10 @@ double packing_limit(const std::vector<double>& radii) {
   return equal ? M_PI / std::sqrt(18.0) : 1.0;
 }
 
-std::optional<OverlappingPair> first_overlap(const Vec3& box, const std::vector<Vec3>& x, const std::vector<double>& a) {
+std::optional<OverlappingPair> first_overlap(const Vec3& box, const std::vector<Vec3>& x, const std::vector<double>& a,
+                                             double offset, double tolerance) {
+  LeesEdwardsBox periodic(box);
+  periodic.set_offset(offset);
   if (x.empty()) return std::nullopt;
   for (std::size_t i = 0; i < a.size(); ++i)
     if (2 * a[i] > box.minCoeff()) return OverlappingPair{i, i, box.minCoeff()};
@@ -66,18 +67,27 @@ std::optional<OverlappingPair> first_overlap(const Vec3& box, const std::vector<
   // i in file order and only partners j > i: the first i with any partner has no overlap with a smaller one.
   for (std::size_t i = 0; i < x.size(); ++i) {
     std::optional<OverlappingPair> found;
-    for (std::int64_t cx : grid.around(grid.coordinate(x[i], 0), 0))
-      for (std::int64_t cy : grid.around(grid.coordinate(x[i], 1), 1))
-        for (std::int64_t cz : grid.around(grid.coordinate(x[i], 2), 2)) {
-          const std::int64_t key = grid.key(cx, cy, cz);
-          auto it = std::lower_bound(by_cell.begin(), by_cell.end(), std::make_pair(key, std::size_t(0)));
-          for (; it != by_cell.end() && it->first == key; ++it) {
-            const std::size_t j = it->second;
-            if (j <= i || (found && j >= found->j)) continue;
-            const double r = periodic_distance(box, x[i], x[j]);
-            if (r < a[i] + a[j]) found = OverlappingPair{i, j, r};
-          }
-        }
+    // Across the y boundary the neighbours sit shifted by the offset in x: the x cells are searched around
+    // x_i ∓ Δ there. A set, since a small box reaches one cell by more than one way.
+    std::set<std::int64_t> keys;
+    const std::int64_t cy0 = grid.coordinate(x[i], 1);
+    for (std::int64_t oy = -1; oy <= 1; ++oy) {
+      const std::int64_t raw = cy0 + oy;
+      const int shift = raw < 0 ? -1 : raw >= grid.n[1] ? 1 : 0;
+      const std::int64_t cy = ((raw % grid.n[1]) + grid.n[1]) % grid.n[1];
+      const Vec3 image = periodic.wrap(Vec3(x[i].x() - shift * periodic.offset(), x[i].y(), x[i].z()));
+      for (std::int64_t cx : grid.around(grid.coordinate(image, 0), 0))
+        for (std::int64_t cz : grid.around(grid.coordinate(x[i], 2), 2)) keys.insert(grid.key(cx, cy, cz));
+    }
+    for (const std::int64_t key : keys) {
+      auto it = std::lower_bound(by_cell.begin(), by_cell.end(), std::make_pair(key, std::size_t(0)));
+      for (; it != by_cell.end() && it->first == key; ++it) {
+        const std::size_t j = it->second;
+        if (j <= i || (found && j >= found->j)) continue;
+        const double r = periodic.separation(x[i], x[j]).d.norm();
+        if (r < a[i] + a[j] - tolerance) found = OverlappingPair{i, j, r};
+      }
+    }
     if (found) return found;
   }
   return std::nullopt;

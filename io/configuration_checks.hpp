@@ -22,9 +22,11 @@ struct OverlappingPair {
 };
 
 // The first pair in index order (smallest i, then smallest j) whose base spheres overlap, centre distance
-// < a_i + a_j under the periodic minimum image of `box` (the Lees–Edwards box at zero strain), or nothing.
-// Positions must lie in [0, L). A cell list kept as one sorted array: O(N log N) time and O(N) memory
-// whatever the input, and the search stops at the first overlap, so coincident copies cost one pass.
-std::optional<OverlappingPair> first_overlap(const Vec3& box, const std::vector<Vec3>& x, const std::vector<double>& a);
+// < a_i + a_j under the periodic minimum image of `box` with the Lees–Edwards offset `offset` (docs/model.md §2),
+// or nothing. Positions must lie in [0, L). A cell list kept as one sorted array: O(N log N) time and O(N)
+// memory whatever the input, and the search stops at the first overlap, so coincident copies cost one pass.
+// With `tolerance` > 0 only overlaps deeper than it count (a sheared state's contacts, docs/compatibility.md).
+std::optional<OverlappingPair> first_overlap(const Vec3& box, const std::vector<Vec3>& x, const std::vector<double>& a,
+                                             double offset = 0, double tolerance = 0);
 
 }  // namespace stribeck

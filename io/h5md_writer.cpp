@@ -375,6 +375,11 @@ void H5mdWriter::append_positions(long step, double time, double strain, const s
   impl_->append("particles/all/position", false, step, time, strain, x.front().data(), {x.size(), 3});
 }
 
+void H5mdWriter::append_positions(long step, double time, double strain, const std::vector<Vec3>& x, double offset) {
+  append_positions(step, time, strain, x);
+  impl_->append("particles/all/lees_edwards_offset", false, step, time, strain, &offset, {});
+}
+
 void H5mdWriter::append_observable(const std::string& name, long step, double time, double strain, double value) {
   impl_->append(name, true, step, time, strain, &value, {});
 }

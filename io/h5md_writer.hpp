@@ -11,6 +11,7 @@
 //   /particles/all/radius/value [N], time-independent (a value dataset rather than H5MD's bare dataset, so that
 //                               every per-particle quantity is read the same way)
 //   /particles/all/position     {step, time, strain}[n], value[n][N][3]
+//   /particles/all/lees_edwards_offset  {step, time, strain}[n], value[n]: the offset Δ of each position frame
 //   /observables/<name>         {step, time, strain}[n], value[n] or value[n][len]; <name> may be nested ("a/b")
 //
 // Every failure throws std::runtime_error naming the file and the HDF5 object. Data handed to flush() survives a
@@ -44,6 +45,8 @@ class H5mdWriter {
 
   // N is fixed by the first frame.
   void append_positions(long step, double time, double strain, const std::vector<Vec3>& x);
+  // The same, with the frame's Lees–Edwards offset Δ (docs/model.md §2) in /particles/all/lees_edwards_offset.
+  void append_positions(long step, double time, double strain, const std::vector<Vec3>& x, double offset);
   // A name is either a scalar or a vector series, and a series cannot sit inside another one's group.
   void append_observable(const std::string& name, long step, double time, double strain, double value);
   // len = values.size() is fixed by the first call.

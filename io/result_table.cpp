@@ -86,6 +86,17 @@ std::string result_table(const nlohmann::json& summary) {
   }
   row("wall time", wall);
   row("steps per strain", number(summary, "steps_per_unit_strain", "%.0f"));
+  // The averaging window's own cost, the figure to compare between codes (docs/compatibility.md).
+  const auto window = summary.find("steady_window");
+  if (window != summary.end() && window->is_object() && (*window)["per_unit_strain"]["steps"].is_number()) {
+    const nlohmann::json& per = (*window)["per_unit_strain"];
+    char wall_text[32] = "-", text[200];
+    if (per["wall_seconds"].is_number()) std::snprintf(wall_text, sizeof wall_text, "%.3g", per["wall_seconds"].get<double>());
+    std::snprintf(text, sizeof text, "%.0f steps, %s s, %.0f factorizations per strain (strain %.3g-%.3g)",
+                  per["steps"].get<double>(), wall_text, per["factorizations"].get<double>(),
+                  (*window)["from_strain"].get<double>(), (*window)["to_strain"].get<double>());
+    row("averaging window", text);
+  }
   return out.str();
 }
 

@@ -98,6 +98,7 @@ struct Context {
   fs::path scene_dir;                            // relative configuration paths in the file start here
   std::map<std::string, std::string> overrides;  // "section.key" -> the override that set it last
   std::map<std::string, std::string> section_overrides;  // section -> first override that named it
+  std::map<std::string, Value> replaced;         // "section.key" -> the file's value an override replaced
   std::string section;                           // section being read
   const Table* given = nullptr;                  // its keys as given (file + overrides)
   bool check_files = false;                      // read_scene: also check the files the scene names
@@ -508,18 +509,38 @@ void warn_once(const std::string& what, const std::string& message) {
 
 // The files a scene names are read here with the readers a run uses, so that `check` fails exactly when
 // `run` would on them, and before a run creates anything (docs/input-guarantees.md).
-void check_configuration_file(const ParticlesSection& p, const Context& c) {
+void check_configuration_file(ParticlesSection& p, const Context& c) {
   const std::string named = c.describe("configuration", toml_quote(p.configuration));
   if (const std::string problem = unreadable_file_problem(p.configuration); !problem.empty())
     c.fail(named + ": " + problem);
   const Vec3 box(p.box[0], p.box[1], p.box[2]);
   std::string wrapped;
   try {
-    read_configuration_file(p.configuration, box, &wrapped);
+    p.configuration_volume_fraction = volume_fraction(read_configuration_file(p.configuration, box, &wrapped));
   } catch (const std::runtime_error& e) {
     c.fail(named + ": " + e.what());
   }
   if (!wrapped.empty()) warn_once(p.configuration + " " + reals_text({box.x(), box.y(), box.z()}), wrapped);
+  // A volume_fraction the scene states but the file contradicts is a mistake worth a word; the file wins.
+  if (c.has("volume_fraction") && std::abs(p.volume_fraction - p.configuration_volume_fraction) > 1e-6)
+    warn_once("phi " + p.configuration + " " + toml_float(p.volume_fraction),
+              c.source + ": particles.volume_fraction = " + shortest(p.volume_fraction) +
+                  " is not used: the particles of particles.configuration fill phi = " +
+                  shortest(p.configuration_volume_fraction) + " of the box");
+}
+
+// With a configuration file φ is the file's: the resolved scene keeps the key (so that it reads back the same)
+// and says beside it that it does not apply and what φ is.
+Field<ParticlesSection> with_configuration_note(Field<ParticlesSection> f) {
+  f.write = [](const ParticlesSection& p) {
+    const std::string value = toml_float(p.volume_fraction);
+    if (p.configuration.empty()) return value;
+    if (p.configuration_volume_fraction > 0)
+      return value + "  # not used: the particles of particles.configuration fill phi = " +
+             shortest(p.configuration_volume_fraction);
+    return value + "  # not used: particles.configuration sets phi";
+  };
+  return f;
 }
 
 // Its version and checksum; whether it holds this scene's particles is for the run to say, which has them.
@@ -582,7 +603,7 @@ Schema<ParticlesSection> particles_schema() {
   s.fields = {
       integer("count", &P::count, 2, "to derive it from particles.box and particles.volume_fraction"),
       box,
-      real("volume_fraction", &P::volume_fraction, between(0, true, 0.74, true)),
+      with_configuration_note(real("volume_fraction", &P::volume_fraction, between(0, true, 0.74, true))),
       reals("radii", &P::radii, above(0)),
       reals("volume_shares", &P::volume_shares, at_least(0)),
       integer("seed", &P::seed, 0),
@@ -626,6 +647,25 @@ Schema<ParticlesSection> particles_schema() {
   return s;
 }
 
+// A file's flow.steady_from that a shorter flow.strain from the command line (--set, a scan's [set]) would put
+// past the end of the run follows the strain: the averaging window keeps the fraction of the run the file gave
+// it (1 of 3 -> from 1/3 of the new strain). A run the file describes, and a shortened one whose window still
+// fits, are unchanged; so is a steady_from that the command line gave itself (docs/scenes.md).
+void follow_shortened_strain(FlowSection& f, const Context& c) {
+  if (!c.has("steady_from") || c.from_override("steady_from") || !c.from_override("strain")) return;
+  if (f.steady_from < f.strain) return;
+  double file_strain = FlowSection{}.strain;
+  if (auto it = c.replaced.find("flow.strain"); it != c.replaced.end() && !to_real(it->second, file_strain)) return;
+  const double fraction = f.steady_from / file_strain;
+  if (!(fraction < 1)) return;  // the file's own window was already past its strain: refused below
+  const double was = f.steady_from;
+  f.steady_from = fraction * f.strain;
+  warn_once("steady_from " + c.source + " " + toml_float(was) + " " + toml_float(f.strain),
+            c.source + ": flow.steady_from = " + shortest(was) + " is past the shortened flow.strain = " +
+                shortest(f.strain) + c.origin("strain") + "; averaging from strain " + shortest(f.steady_from) +
+                ", the same fraction of the run (" + shortest(fraction) + ") as in the file");
+}
+
 Schema<FlowSection> flow_schema() {
   using F = FlowSection;
   Schema<F> s;
@@ -641,6 +681,7 @@ Schema<FlowSection> flow_schema() {
     // A run shortened below the default averaging start averages over its second half instead of failing:
     // the default is meant as "after the start-up transient", not as a fixed strain (docs/scenes.md).
     if (!c.has("steady_from") && f.steady_from >= f.strain) f.steady_from = 0.5 * f.strain;
+    follow_shortened_strain(f, c);
     if (f.steady_from >= f.strain)
       c.fail("steady_from", toml_float(f.steady_from),
              "must be >= 0 and < flow.strain (" + shortest(f.strain) + ")");
@@ -836,7 +877,9 @@ void apply_overrides(Value& root, const std::vector<std::string>& overrides, Con
     if (it == top.end()) it = top.emplace(section, Value(Table{})).first;
     if (!it->second.is_table())
       c.fail("override '" + o + "': " + section + " = " + show(it->second) + " in the scene is not a section");
-    it->second.as_table()[name] = value;
+    Table& table = it->second.as_table();
+    if (auto old = table.find(name); old != table.end() && !c.overrides.count(key)) c.replaced.emplace(key, old->second);
+    table[name] = value;
     c.overrides[key] = o;
     c.section_overrides.emplace(section, o);
   }

@@ -33,7 +33,7 @@ PairResponse AsperityContact::evaluate(const PairGeometry& g, const PairKinemati
   }
   history.in_contact = true;
   rotate_into_plane(history.spring, g.n);
-  const double X = std::pow(delta / p_.delta_c, 1.5);
+  const double X = p_.delta_c > 0 ? std::pow(delta / p_.delta_c, 1.5) : 0.0;  // 0: no law here uses it
   const double lambda_c = p_.asperity_height > 0 ? g.h / p_.asperity_height : 0.0;
   history.mu = friction_coefficient(p_, X, lambda_c);
   const double limit = history.mu * now.force;
@@ -90,7 +90,7 @@ CoulombLimit AsperityContact::coulomb_limit(const PairGeometry& at) const {
   const double delta = p_.asperity_height - at.h;
   if (delta <= 0) return out;
   const ForceLaw normal = normal_contact_force(delta, p_);
-  const double X = std::pow(delta / p_.delta_c, 1.5);
+  const double X = p_.delta_c > 0 ? std::pow(delta / p_.delta_c, 1.5) : 0.0;  // 0: no law here uses it
   const double lambda_c = p_.asperity_height > 0 ? at.h / p_.asperity_height : 0.0;
   const double mu = friction_coefficient(p_, X, lambda_c);
   out.limit = mu * normal.force;
@@ -127,7 +127,7 @@ InteractionEntry contact_entry() {
                                {{"hertz", NormalLaw::hertz}, {"linear", NormalLaw::linear}}),
       real_key<K>("kn", &K::kn, above(0)),
       real_key<K>("asperity_height", &K::asperity_height, at_least(0)),
-      real_key<K>("delta_c", &K::delta_c, above(0)),
+      real_key<K>("delta_c", &K::delta_c, at_least(0)),
       kt,
       choice_key<K, FrictionLaw>("friction", &K::friction,
                                  {{"none", FrictionLaw::none},
@@ -143,12 +143,20 @@ InteractionEntry contact_entry() {
   };
   e.section.finish = [](std::any& a, const SectionCheck& c) {
     K& k = std::any_cast<K&>(a);
+    // δ_c is used by the Hertz law, by the default k_t = k_n/δ_c and by the friction laws of X = (δ/δ_c)^{3/2}
+    // (log_decay, brizmer); the linear law with a given k_t and a friction law without X uses none.
+    const bool uses_delta_c = k.normal == NormalLaw::hertz || !c.given("kt") || k.kt == 0 ||
+                              k.friction == FrictionLaw::log_decay || k.friction == FrictionLaw::brizmer;
+    const std::string rule =
+        "contact.delta_c is used by normal = \"hertz\", by the default kt = kn / delta_c and by the friction "
+        "laws \"log_decay\" and \"brizmer\", so it must be given (> 0) unless normal = \"linear\", kt > 0 is given "
+        "and friction is \"none\", \"constant\" or \"exponential\"";
+    if (c.given("delta_c") && k.delta_c == 0 && uses_delta_c) c.fail("delta_c", c.value_text(k.delta_c), rule);
     if (!c.given("delta_c")) {
-      // Smooth spheres (h_r = 0) have no asperity scale to take δ_c from; the Hertz law and the default
-      // k_t = k_n/δ_c both need one, so it must be stated.
-      if (k.asperity_height == 0)
-        c.fail("contact.delta_c must be given (> 0) when contact.asperity_height = 0: its default, "
-               "0.05 * asperity_height, would be 0");
+      // Smooth spheres (h_r = 0) have no asperity scale to take δ_c from: where it is used it must be stated.
+      if (k.asperity_height == 0 && uses_delta_c)
+        c.fail("contact.asperity_height = 0 leaves contact.delta_c without its default (0.05 * asperity_height = 0); " +
+               rule);
       k.delta_c = 0.05 * k.asperity_height;
       if (std::fpclassify(k.delta_c) == FP_SUBNORMAL)
         c.fail("asperity_height", c.value_text(k.asperity_height),
@@ -156,14 +164,14 @@ InteractionEntry contact_entry() {
                "contact.delta_c or a larger asperity_height");
     }
     // Derived, so no range check saw it: k_n/δ_c must be a number a run can use.
-    if (k.kt == 0 && !std::isfinite(k.kn / k.delta_c))
+    if (k.kt == 0 && k.delta_c > 0 && !std::isfinite(k.kn / k.delta_c))
       c.fail("kn", c.value_text(k.kn),
              "the default contact.kt = kn / delta_c (delta_c = " + c.number(k.delta_c) + ") overflows; give "
              "contact.kt, a smaller kn or a larger delta_c");
     if (k.mu_max < k.mu_min)
       c.fail("mu_max", c.value_text(k.mu_max), "must be >= contact.mu_min (" + c.number(k.mu_min) + ")");
     // A kt equal to its default reads back as the default, so a resolved scene gives the identical Scene.
-    if (k.kt == k.kn / k.delta_c) k.kt = 0;
+    if (k.delta_c > 0 && k.kt == k.kn / k.delta_c) k.kt = 0;
   };
   e.make = [](const std::any& p) { return std::make_unique<AsperityContact>(std::any_cast<const K&>(p)); };
   return e;

@@ -1,6 +1,8 @@
 #include "run/run.hpp"
 
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -29,6 +31,15 @@
 namespace stribeck {
 
 namespace {
+// The run's wall clock at every sample, in results.h5 beside the observables (it is not one: no average).
+constexpr const char* kWallSeconds = "wall_seconds";
+
+double wrapped_offset(const Vec3& box, double offset) {
+  LeesEdwardsBox b(box);
+  b.set_offset(offset);
+  return b.offset();
+}
+
 void ensure_directory(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -60,16 +71,18 @@ bool writes_output() {
 }
 
 void write_sample(H5mdWriter& out, const Simulation& sim, const ObservableRecorder& rec,
-                  const std::map<std::string, double>& values) {
+                  const std::map<std::string, double>& values, double wall_seconds) {
   for (const auto& [name, v] : values) out.append_observable(name, sim.steps(), sim.time(), sim.strain(), v);
   for (const auto& [name, v] : rec.interval_histograms())
     out.append_observable(name, sim.steps(), sim.time(), sim.strain(), v);
+  out.append_observable(kWallSeconds, sim.steps(), sim.time(), sim.strain(), wall_seconds);
   out.flush();
 }
 
 // After a restart the results file is written anew: every sample the restored recorder holds, and the
-// snapshots the old file had up to the checkpoint, so the file equals that of an uninterrupted run.
-void replay_samples(H5mdWriter& out, const ObservableRecorder& rec) {
+// snapshots the old file had up to the checkpoint, so the file equals that of an uninterrupted run (the
+// wall clock aside, which continues from the old file's last value).
+void replay_samples(H5mdWriter& out, const ObservableRecorder& rec, const std::vector<double>& walls) {
   const auto& strains = rec.sample_strains();
   for (std::size_t k = 0; k < strains.size(); ++k) {
     const long step = static_cast<long>(rec.sample_steps()[k]);
@@ -77,8 +90,26 @@ void replay_samples(H5mdWriter& out, const ObservableRecorder& rec) {
     for (const auto& [name, values] : rec.series()) out.append_observable(name, step, time, strains[k], values[k]);
     for (const auto& [name, values] : rec.histogram_history()[k])
       out.append_observable(name, step, time, strains[k], values);
+    out.append_observable(kWallSeconds, step, time, strains[k], walls[k]);
   }
   out.flush();
+}
+
+// The wall-clock series of the samples a restored recorder holds, from the results file of the interrupted
+// process (NaN where it has none), and the seconds the run had taken by its last sample.
+double restore_walls(const std::string& previous, std::size_t samples, std::vector<double>& walls) {
+  walls.clear();
+  if (std::filesystem::exists(previous)) {
+    try {
+      walls = read_observable_values(previous, kWallSeconds, samples);
+    } catch (const std::exception&) {
+      walls.clear();  // an unreadable old file costs the wall clock of the samples before the restart only
+    }
+  }
+  walls.resize(samples, std::numeric_limits<double>::quiet_NaN());
+  for (auto it = walls.rbegin(); it != walls.rend(); ++it)
+    if (std::isfinite(*it)) return *it;
+  return 0;
 }
 
 volatile std::sig_atomic_t g_signal = 0;
@@ -110,6 +141,9 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
   if (!resumed && !scene.particles.checkpoint.empty()) branch_from_checkpoint(scene, sim);
 
   std::optional<H5mdWriter> out;
+  std::vector<double> walls;  // the run's wall seconds at every sample, earlier processes of it included
+  double wall_before = 0;     // seconds of the processes before a restart, up to their last kept sample
+  long last_snapshot_step = 0;
   if (writer) {
     std::ofstream(scene.output.directory + "/scene.toml") << scene.resolved_toml;
     std::vector<PositionFrame> frames;
@@ -125,13 +159,19 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
                                                 {"shear_rate", scene.flow.shear_rate}});
     out->write_box(config.box);
     out->write_radius(config.radii);
-    if (frames.empty()) frames.push_back({0, 0, 0, sim.positions()});
-    for (const PositionFrame& f : frames) out->append_positions(f.step, f.time, f.strain, f.x);
+    if (frames.empty()) frames.push_back({0, 0, 0, sim.positions(), sim.box().offset()});
+    for (const PositionFrame& f : frames) {
+      // A file from before offsets were recorded: Δ follows from the strain when the run started at Δ = 0.
+      const double offset = std::isfinite(f.offset) ? f.offset : f.strain * config.box.y();
+      out->append_positions(f.step, f.time, f.strain, f.x, wrapped_offset(config.box, offset));
+    }
+    last_snapshot_step = frames.back().step;
     schedule.snapshots = static_cast<std::int64_t>(frames.size());
     out->write_attribute("/parameters", "solver", sim.solver_description());
     out->append_observable("histogram_bins/gap_lambda_c", 0, 0, 0, kGapHistogram.centres());
     out->append_observable("histogram_bins/mu", 0, 0, 0, kMuHistogram.centres());
-    replay_samples(*out, rec);
+    wall_before = restore_walls(previous, rec.sample_strains().size(), walls);
+    replay_samples(*out, rec, walls);
     std::error_code ignored;
     std::filesystem::remove(previous, ignored);
   }
@@ -139,7 +179,13 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
   Progress progress(scene.output.directory, scene.flow.strain, Progress::mode_for_stderr(show_progress && writer));
   auto sample = [&] {
     const auto values = rec.close_interval(sim);  // on every rank: the recorders must stay identical
-    if (out) write_sample(*out, sim, rec, values);
+    walls.push_back(wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
+    if (out) write_sample(*out, sim, rec, values, walls.back());
+  };
+  auto snapshot = [&] {
+    if (out) out->append_positions(sim.steps(), sim.time(), sim.strain(), sim.positions(), sim.box().offset());
+    last_snapshot_step = sim.steps();
+    ++schedule.snapshots;
   };
   long checkpointed_step = -1;
   auto checkpoint = [&] {
@@ -171,8 +217,7 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
         schedule.next_sample += scene.output.sample_every;
       }
       if (sim.strain() >= schedule.next_snapshot) {
-        if (out) out->append_positions(sim.steps(), sim.time(), sim.strain(), sim.positions());
-        ++schedule.snapshots;
+        snapshot();
         schedule.next_snapshot += scene.output.snapshot_every;
       }
       if (sim.strain() >= schedule.next_checkpoint) {
@@ -183,6 +228,8 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
     }
     if (!outcome.signal) {
       if (!rec.empty()) sample();
+      // The final state is always a frame, for `stribeck convert RUN/results.h5 ...` (docs/compatibility.md).
+      if (sim.steps() != last_snapshot_step) snapshot();
       outcome.completed = true;
       // The final state, for branching (particles.checkpoint), unless the last periodic one is it.
       if (sim.steps() != checkpointed_step) checkpoint();
@@ -209,7 +256,7 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (writer) {
-    nlohmann::json summary = summary_json(scene, sim, rec, outcome, wall);
+    nlohmann::json summary = summary_json(scene, sim, rec, outcome, wall, walls);
     summary["version"] = STRIBECK_VERSION;
     summary["units"] = summary_units();
     write_json_file(outcome.summary_file, summary);

@@ -1,5 +1,6 @@
 #include "run/run_summary.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -56,8 +57,51 @@ nlohmann::json run_warnings(const nlohmann::json& averages, double retries_per_s
   return warnings;
 }
 
+nlohmann::json steady_window_json(const ObservableRecorder& rec, const std::vector<double>& walls, double from) {
+  const std::vector<double>& strains = rec.sample_strains();
+  const std::vector<double>& steps = rec.sample_steps();
+  std::size_t first = 0;
+  while (first < strains.size() && strains[first] < from) ++first;
+  if (first == strains.size()) return nullptr;
+  // Sample k averages the interval since sample k - 1 (the start of the run for k = 0).
+  const double strain0 = first > 0 ? strains[first - 1] : 0.0, steps0 = first > 0 ? steps[first - 1] : 0.0;
+  const double wall0 = first > 0 ? (first - 1 < walls.size() ? walls[first - 1] : NAN) : 0.0;
+  const double wall1 = walls.size() == strains.size() ? walls.back() : NAN;
+  // The solver series are means per step over each interval: times the interval's steps, the counts.
+  auto total = [&](const char* name) {
+    const auto it = rec.series().find(name);
+    if (it == rec.series().end()) return 0.0;
+    double sum = 0;
+    for (std::size_t k = first; k < strains.size(); ++k) {
+      const double n = steps[k] - (k > 0 ? steps[k - 1] : 0.0);
+      if (std::isfinite(it->second[k])) sum += it->second[k] * n;
+    }
+    return std::round(sum);
+  };
+  const double strain = strains.back() - strain0, n = steps.back() - steps0, wall = wall1 - wall0;
+  const double factorizations = total("solver/factorizations"), iterations = total("solver/iterations"),
+               gmres = total("solver/outer_iterations");
+  auto per = [&](double x) { return strain > 0 ? nlohmann::json(x / strain) : nlohmann::json(nullptr); };
+  auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  return {{"from_strain", strain0},
+          {"to_strain", strains.back()},
+          {"strain", strain},
+          {"samples", strains.size() - first},
+          {"steps", static_cast<long>(n)},
+          {"wall_seconds", number(wall)},
+          {"factorizations", static_cast<long>(factorizations)},
+          {"linear_iterations", static_cast<long>(iterations)},
+          {"gmres_iterations", static_cast<long>(gmres)},
+          {"per_unit_strain",
+           {{"steps", per(n)},
+            {"wall_seconds", std::isfinite(wall) ? per(wall) : nlohmann::json(nullptr)},
+            {"factorizations", per(factorizations)},
+            {"linear_iterations", per(iterations)},
+            {"gmres_iterations", per(gmres)}}}};
+}
+
 nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const ObservableRecorder& rec,
-                            const RunOutcome& outcome, double wall_seconds) {
+                            const RunOutcome& outcome, double wall_seconds, const std::vector<double>& walls) {
   nlohmann::json j;
   j["status"] = outcome.completed ? "completed" : outcome.signal ? "interrupted" : "diverged";
   j["resumed_from_checkpoint"] = outcome.resumed;
@@ -89,6 +133,7 @@ nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const Obs
   }
   j["steps"] = sim.steps();
   j["steps_per_unit_strain"] = sim.strain() > 0 ? sim.steps() / sim.strain() : 0.0;
+  j["steady_window"] = steady_window_json(rec, walls, scene.flow.steady_from);
   j["neighbour_rebuilds"] = sim.neighbours().builds();
   j["symbolic_analyses"] = sim.analyses();
   j["fixed_point_passes"] = rec.fixed_point_passes();

@@ -18,6 +18,12 @@ constexpr double kRetryWarning = 1.0;
 // per problem, empty when none.
 nlohmann::json run_warnings(const nlohmann::json& averages, double retries_per_step = 0);
 
+// The cost of the averaging window (the samples with strain >= steady_from, as the averages take them): its
+// strain, the steps, wall seconds and solver work counted in it, and each per unit strain. `walls` is the run's
+// wall clock at every sample (results.h5 /observables/wall_seconds). Null when no sample is in the window.
+nlohmann::json steady_window_json(const ObservableRecorder& rec, const std::vector<double>& walls, double from);
+
+// wall_seconds: this process's; walls: the run's wall clock at every sample, earlier processes included.
 nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const ObservableRecorder& rec,
-                            const RunOutcome& outcome, double wall_seconds);
+                            const RunOutcome& outcome, double wall_seconds, const std::vector<double>& walls = {});
 }  // namespace stribeck
