@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "physics/interaction_registry.hpp"
+#include "physics/lubrication.hpp"
 
 namespace stribeck {
 
@@ -11,6 +12,11 @@ std::vector<InteractionPtr> make_interactions(const Scene& scene) {
   for (const auto& entry : interaction_entries())
     if (const std::any* parameters = scene.interactions.find_any(entry.section.name))
       out.push_back(entry.make(*parameters));
+  // A contact dashpot replaces the lubrication squeeze term in contact (docs/model.md §4.7).
+  const AsperityContactParameters* contact = contact_section(scene);
+  if (contact && contact->dashpot_relaxation_time > 0)
+    for (auto& c : out)
+      if (auto* lubrication = dynamic_cast<Lubrication*>(c.get())) lubrication->replace_squeeze_below(contact->asperity_height);
   return out;
 }
 

@@ -9,6 +9,7 @@
 
 #include "core/binary_archive.hpp"
 #include "core/section_schema.hpp"
+#include "physics/asperity_contact.hpp"
 #include "physics/interaction_registry.hpp"
 #include "io/configuration_file.hpp"
 #include "io/toml_numbers.hpp"
@@ -894,6 +895,29 @@ std::string resolve(const Scene& scene) {
   return text;
 }
 
+// The contact dashpot is a stiffness ζ/dt about x^n (docs/model.md §4.7): what re-linearises the normal law
+// within a step would turn it into a spring, and the explicit scheme has no stiffness to carry it.
+void check_dashpot_step(const Scene& scene, Context& c) {
+  const auto* contact = scene.interactions.find<AsperityContactParameters>("contact");
+  if (!contact) return;
+  const TimeSection& t = scene.time;
+  // The consistent step takes one k_t per component (PairInteraction::spring_stiffness), not one per pair.
+  if (contact->radius_scaled && t.contact_step == ContactStep::consistent)
+    c.fail("contact.radius_scaled = true: not with time.contact_step = \"consistent\", whose friction law takes one "
+           "k_t for every pair; use time.contact_step = \"linearised\"");
+  if (contact->dashpot_relaxation_time == 0) return;
+  std::string conflict;
+  if (t.scheme == Scheme::explicit_) conflict = "time.scheme = \"explicit\"";
+  else if (t.newton_iterations > 0) conflict = "time.newton_iterations = " + std::to_string(t.newton_iterations);
+  else if (t.sliding == SlidingScheme::implicit_normal_force) conflict = "time.sliding = \"implicit\"";
+  else if (t.contact_step == ContactStep::consistent) conflict = "time.contact_step = \"consistent\"";
+  if (conflict.empty()) return;
+  c.fail("contact.dashpot_relaxation_time = " + toml_float(contact->dashpot_relaxation_time) +
+         ": the contact dashpot needs the linearised implicit step without re-linearisation: not with " + conflict +
+             " (use time.scheme = \"implicit\", time.newton_iterations = 0, time.sliding = \"explicit\", "
+             "time.contact_step = \"linearised\")");
+}
+
 Scene build(Value root, const std::string& source, const std::vector<std::string>& overrides, bool check_files) {
   Context c;
   c.source = source;
@@ -934,6 +958,7 @@ Scene build(Value root, const std::string& source, const std::vector<std::string
     auto it = top.find(s.name);
     s.read(it == top.end() ? nullptr : &it->second.as_table(), scene, c);
   }
+  check_dashpot_step(scene, c);
   scene.resolved_toml = resolve(scene);
   return scene;
 }

@@ -1,6 +1,7 @@
 #include "physics/asperity_contact.hpp"
 
 #include "physics/predicted_stiffness.hpp"
+#include "physics/resistance_functions.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -18,19 +19,35 @@ void rotate_into_plane(Vec3& spring, const Vec3& n) {
 }
 }  // namespace
 
+double AsperityContactParameters::dashpot_resistance(double ai, double aj) const {
+  // LF-DEM's squeeze form with 1/(ξ+δ) replaced by 4 k_n τ (docs/model.md §4.7); 6πη0 a_i = a_i (§1).
+  return dashpot_relaxation_time > 0 ? ai * g_xa(aj / ai) * 4.0 * kn * dashpot_relaxation_time : 0.0;
+}
+
+// The pair's normal law: k_n scaled by ā when radius_scaled (docs/model.md §4.7).
+NormalContactParameters AsperityContact::pair_law(const PairGeometry& g) const {
+  NormalContactParameters law = p_;
+  law.kn *= p_.spring_scale(g.ai, g.aj);
+  return law;
+}
+
 PairResponse AsperityContact::evaluate(const PairGeometry& g, const PairKinematics& previous, double dt,
                                        ContactHistory& history) const {
   PairResponse r;
   const double delta = p_.asperity_height - g.h;
+  const NormalContactParameters law = pair_law(g);
+  const double kt = kt_ * p_.spring_scale(g.ai, g.aj);
   // New-contact rule (docs/model.md §5.3): k'_n vanishes at δ = 0, so use the secant to the predicted deformation.
-  const ForceLaw now = normal_contact_force(delta, p_);
-  auto force_at = [&](double h) { return normal_contact_force(p_.asperity_height - h, p_).force; };
+  const ForceLaw now = normal_contact_force(delta, law);
+  auto force_at = [&](double h) { return normal_contact_force(p_.asperity_height - h, law).force; };
   r.normal_stiffness = predicted_stiffness(force_at, g.h, g.h + dt * previous.normal, now.force, now.stiffness);
   r.normal_force = now.force;
   if (delta <= 0) {
     history = ContactHistory{};
     return r;
   }
+  // The dashpot as a stiffness ζ/dt without force at x^n: its end-of-step force is -ζ b·(V + V_aff) (§4.7, §5.2).
+  if (dt > 0) r.normal_stiffness += p_.dashpot_resistance(g.ai, g.aj) / dt;
   history.in_contact = true;
   rotate_into_plane(history.spring, g.n);
   const double X = p_.delta_c > 0 ? std::pow(delta / p_.delta_c, 1.5) : 0.0;  // 0: no law here uses it
@@ -39,7 +56,7 @@ PairResponse AsperityContact::evaluate(const PairGeometry& g, const PairKinemati
   const double limit = history.mu * now.force;
   // A spring beyond the cap of the new normal force is brought back to it; whether the contact slides is
   // decided by the end-of-step spring alone (advance), so a contact that advance found sticking stays so.
-  if (kt_ * history.spring.norm() > limit) history.spring *= limit / (kt_ * history.spring.norm());
+  if (kt * history.spring.norm() > limit) history.spring *= limit / (kt * history.spring.norm());
   // μ = 0 (friction "none", or a law clamped to μ_min = 0) holds no tangential force at all. Such a contact
   // must not stick, not even in its first step, when its spring is still zero: the implicit spring would lock
   // the contact point for that step and act as friction in the force balance and the stress.
@@ -52,8 +69,8 @@ PairResponse AsperityContact::evaluate(const PairGeometry& g, const PairKinemati
       r.tangential_per_normal = history.spring * (history.mu / length);
     }
   } else {
-    r.tangential_force = kt_ * history.spring;
-    r.tangential_stiffness = kt_;
+    r.tangential_force = kt * history.spring;
+    r.tangential_stiffness = kt;
   }
   return r;
 }
@@ -62,7 +79,10 @@ bool AsperityContact::advance(const PairGeometry& g, const PairKinematics& solve
                               ContactHistory& history) const {
   if (!history.in_contact) return false;
   const bool was_sliding = history.sliding;
-  const double end_force = std::max(0.0, r.normal_force - dt * r.normal_stiffness * solved.normal);
+  const double kt = kt_ * p_.spring_scale(g.ai, g.aj);
+  // The spring's end-of-step force: the dashpot (a stiffness ζ/dt here) is not part of the Coulomb limit (§4.7).
+  const double spring = r.normal_stiffness - (dt > 0 ? p_.dashpot_resistance(g.ai, g.aj) / dt : 0.0);
+  const double end_force = std::max(0.0, r.normal_force - dt * std::max(0.0, spring) * solved.normal);
   const double limit = history.mu * end_force;
   // A sliding contact whose slip ran against its Coulomb force (along ξ_t) this step passed through zero
   // slip, where the continuous law sticks. The end-of-step spring cannot show it: one step's slip dt|w| is far
@@ -71,13 +91,13 @@ bool AsperityContact::advance(const PairGeometry& g, const PairKinematics& solve
   // the implicit spring then takes up what the balance needs, and slides again if that exceeds μF_n.
   if (was_sliding && solved.tangential.dot(history.spring) < 0) {
     history.sliding = false;
-    const double held = kt_ * history.spring.norm();
+    const double held = kt * history.spring.norm();
     if (held > limit) history.spring *= limit / held;
     return true;
   }
   history.spring += dt * solved.tangential;
   rotate_into_plane(history.spring, g.n);
-  const double trial = kt_ * history.spring.norm();
+  const double trial = kt * history.spring.norm();
   history.sliding = trial > limit;
   if (history.sliding && trial > 0) history.spring *= limit / trial;
   return history.sliding != was_sliding;
@@ -89,7 +109,7 @@ CoulombLimit AsperityContact::coulomb_limit(const PairGeometry& at) const {
   CoulombLimit out;
   const double delta = p_.asperity_height - at.h;
   if (delta <= 0) return out;
-  const ForceLaw normal = normal_contact_force(delta, p_);
+  const ForceLaw normal = normal_contact_force(delta, pair_law(at));
   const double X = p_.delta_c > 0 ? std::pow(delta / p_.delta_c, 1.5) : 0.0;  // 0: no law here uses it
   const double lambda_c = p_.asperity_height > 0 ? at.h / p_.asperity_height : 0.0;
   const double mu = friction_coefficient(p_, X, lambda_c);
@@ -140,6 +160,8 @@ InteractionEntry contact_entry() {
       real_key<K>("mu_max", &K::mu_max, at_least(0)),
       real_key<K>("log_a", &K::log_a, any_value()),
       real_key<K>("log_b", &K::log_b, any_value()),
+      flag_key<K>("radius_scaled", &K::radius_scaled),
+      real_key<K>("dashpot_relaxation_time", &K::dashpot_relaxation_time, at_least(0)),
   };
   e.section.finish = [](std::any& a, const SectionCheck& c) {
     K& k = std::any_cast<K&>(a);
@@ -168,6 +190,8 @@ InteractionEntry contact_entry() {
       c.fail("kn", c.value_text(k.kn),
              "the default contact.kt = kn / delta_c (delta_c = " + c.number(k.delta_c) + ") overflows; give "
              "contact.kt, a smaller kn or a larger delta_c");
+    if (k.radius_scaled && k.normal != NormalLaw::linear)
+      c.fail("radius_scaled", "true", "applies to the linear law (LF-DEM's springs k_n a and k_t a): set contact.normal = \"linear\"");
     if (k.mu_max < k.mu_min)
       c.fail("mu_max", c.value_text(k.mu_max), "must be >= contact.mu_min (" + c.number(k.mu_min) + ")");
     // A kt equal to its default reads back as the default, so a resolved scene gives the identical Scene.

@@ -12,7 +12,16 @@ namespace stribeck {
 struct AsperityContactParameters : NormalContactParameters, FrictionParameters {
   double asperity_height = 0.01;  // h_r: contact for h <= h_r, deformation δ = h_r - h
   double kt = 0.0;                // tangential spring stiffness; 0 = k_n / δ_c (docs/model.md §4.4, a choice)
+  // LF-DEM's contact model (docs/model.md §4.7), both off by default: linear springs k_n ā and k_t ā with
+  // ā = (a_i + a_j)/2, and in contact a normal dashpot 6πη0 a_i g_XA(λ) 4 k_n τ in place of the lubrication
+  // squeeze term (τ = dashpot_relaxation_time; 0 = no dashpot).
+  bool radius_scaled = false;
+  double dashpot_relaxation_time = 0.0;
   double spring_stiffness() const { return kt > 0 ? kt : kn / delta_c; }
+  // The springs' factor for radii (ai, aj): ā when radius_scaled, else 1.
+  double spring_scale(double ai, double aj) const { return radius_scaled ? 0.5 * (ai + aj) : 1.0; }
+  // The dashpot's resistance ζ along n for radii (ai, aj); 0 without a dashpot.
+  double dashpot_resistance(double ai, double aj) const;
 };
 
 class AsperityContact final : public PairInteraction {
@@ -31,6 +40,7 @@ class AsperityContact final : public PairInteraction {
   const AsperityContactParameters& parameters() const { return p_; }
 
  private:
+  NormalContactParameters pair_law(const PairGeometry& g) const;
   AsperityContactParameters p_;
   double kt_;
 };
