@@ -131,6 +131,9 @@ int main(int argc, char** argv) {
   }
   if (check->parsed()) {
     std::cout << scene.resolved_toml;
+    if (scene.particles.configuration_volume_fraction > 0)
+      std::cout << "\n# the particles of particles.configuration fill phi = "
+                << stribeck::shortest(scene.particles.configuration_volume_fraction) << " of the box\n";
     return 0;
   }
   pin_threads(scene.solver.threads, argv);

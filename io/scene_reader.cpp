@@ -531,14 +531,12 @@ void check_configuration_file(ParticlesSection& p, const Context& c) {
 }
 
 // With a configuration file φ is the file's: the resolved scene keeps the key (so that it reads back the same)
-// and says beside it that it does not apply and what φ is.
+// and says beside it that it does not apply. The note is the same whether the file was read or not, so that the
+// resolved scene is one text; `check` prints the file's φ after it.
 Field<ParticlesSection> with_configuration_note(Field<ParticlesSection> f) {
   f.write = [](const ParticlesSection& p) {
     const std::string value = toml_float(p.volume_fraction);
     if (p.configuration.empty()) return value;
-    if (p.configuration_volume_fraction > 0)
-      return value + "  # not used: the particles of particles.configuration fill phi = " +
-             shortest(p.configuration_volume_fraction);
     return value + "  # not used: particles.configuration sets phi";
   };
   return f;

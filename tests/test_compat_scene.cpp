@@ -55,8 +55,7 @@ TEST_CASE("check shows the volume fraction of a configuration file, not the unus
   write_text(dir + "/scene.toml", "[particles]\nbox = 10\nconfiguration = \"start.txt\"\n");
   const Scene scene = read_scene(dir + "/scene.toml");
   CHECK(scene.particles.configuration_volume_fraction == Approx(phi).epsilon(1e-15));
-  CHECK_THAT(scene.resolved_toml,
-             Contains("volume_fraction = 0.5  # not used: the particles of particles.configuration fill phi = 0.0"));
+  CHECK_THAT(scene.resolved_toml, Contains("volume_fraction = 0.5  # not used: particles.configuration sets phi"));
   // The resolved scene reads back to itself.
   write_text(dir + "/resolved.toml", scene.resolved_toml);
   CHECK(read_scene(dir + "/resolved.toml").resolved_toml == scene.resolved_toml);
@@ -65,7 +64,7 @@ TEST_CASE("check shows the volume fraction of a configuration file, not the unus
              Contains("# not used: particles.configuration sets phi"));
   const auto r = stribeck::testing::run_stribeck({"check", dir + "/scene.toml"});
   CHECK(r.code == 0);
-  CHECK_THAT(r.out, Contains("not used: the particles of particles.configuration fill phi"));
+  CHECK_THAT(r.out, Contains("# the particles of particles.configuration fill phi = 0.0"));
   fs::remove_all(dir);
 }
 
