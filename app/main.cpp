@@ -13,6 +13,7 @@
 #include "app/convert.hpp"
 #include "app/friction_table.hpp"
 #include "app/scan.hpp"
+#include "engine/solver_factory.hpp"
 #include "run/run.hpp"
 #include "io/result_table.hpp"
 #include "io/scene_reader.hpp"
@@ -143,7 +144,10 @@ int main(int argc, char** argv) {
   int rank = 0, ranks = 1;
 #ifdef STRIBECK_HAVE_PETSC
   std::unique_ptr<stribeck::PetscSession> petsc;
-  if (scene.solver.backend == stribeck::SolverBackend::petsc || arguments.petsc.size() > 2 || launched_by_mpi()) {
+  // "auto" takes PETSc's CG from kIterativeFromParticles particles (engine/solver_factory.hpp); below it no PETSc.
+  if (scene.solver.backend == stribeck::SolverBackend::petsc ||
+      stribeck::auto_prefers_iterative(scene.solver, stribeck::planned_particles(scene.particles)) ||
+      arguments.petsc.size() > 2 || launched_by_mpi()) {
     int petsc_argc = static_cast<int>(arguments.petsc.size()) - 1;
     char** petsc_argv = arguments.petsc.data();
     try {

@@ -23,6 +23,7 @@ struct ParticlesSection {
   // Not a key: φ of the particles in `configuration` once the reader has read it (0 = not read). With a
   // configuration, volume_fraction does not apply, and the resolved scene says so next to it.
   double configuration_volume_fraction = 0;
+  long configuration_particles = 0;  // and how many particles it holds (0: not read)
   // Optional checkpoint.bin of another run of the same particles: start from its state (positions,
   // velocities, contact springs, Lees–Edwards offset) with this scene's settings; strain counts from 0 again.
   std::string checkpoint;
@@ -121,11 +122,13 @@ class InteractionSections {
   std::map<std::string, std::any> sections_;
 };
 
-enum class SolverBackend { cholmod, petsc };
+// "auto": CHOLMOD for small systems, PETSc CG + pbjacobi (CHOLMOD where it fails) from kIterativeFromParticles
+// (engine/solver_factory.hpp, docs/model.md §7.3).
+enum class SolverBackend { automatic, cholmod, petsc };
 enum class Ordering { amd, metis };
 
 struct SolverSection {
-  SolverBackend backend = SolverBackend::cholmod;
+  SolverBackend backend = SolverBackend::automatic;
   Ordering ordering = Ordering::metis;  // measured faster than AMD here: 119 vs 157 ms per factorization at N = 1000
   bool supernodal = true;
   int threads = 1;                 // OpenMP and BLAS threads (1 measured fastest, docs/decisions.md)
@@ -140,7 +143,9 @@ struct SolverSection {
   double reuse_factor_rtol = 1e-12;
   // PETSc backend (docs/model.md §7.3); ignored by CHOLMOD. Type names are checked by PETSc when the solver is made.
   std::string ksp = "cg";          // any KSPType
-  std::string pc = "icc";          // any PCType: pbjacobi, jacobi, icc, bjacobi (ICC blocks), gamg, hypre, cholesky, ...
+  // any PCType: pbjacobi, jacobi, icc, bjacobi (ICC blocks), gamg, hypre, cholesky, ... pbjacobi: the fastest
+  // measured to rtol 1e-8 (docs/performance.md §3).
+  std::string pc = "pbjacobi";
   double rtol = 1e-8;              // on |b - A x| / |b|; must not exceed residual_limit
   int reuse_preconditioner = 0;    // keep a preconditioner for this many further solves; 0 = rebuild every solve
   std::string petsc_options;       // PETSc options text, e.g. "-ksp_monitor -pc_factor_levels 1"

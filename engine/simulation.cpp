@@ -35,7 +35,7 @@ Simulation::Simulation(const Scene& scene, const Configuration& configuration)
   // Every Newton matrix of the consistent step is new and its GMRES applies the solver tens of times: a kept
   // factor would turn each application into a CG solve (docs/model.md §5.12, §7.2).
   if (consistent()) solver.reuse_factor_iterations = 0;
-  solver_ = make_solver(solver);
+  solver_ = make_solver(solver, static_cast<long>(x_.size()));
   if (consistent()) {
     // The consistent step is backward Euler at a given rate (docs/model.md §5.12).
     if (scene.time.scheme != Scheme::implicit)

@@ -517,7 +517,9 @@ void check_configuration_file(ParticlesSection& p, const Context& c) {
   const Vec3 box(p.box[0], p.box[1], p.box[2]);
   std::string wrapped;
   try {
-    p.configuration_volume_fraction = volume_fraction(read_configuration_file(p.configuration, box, &wrapped));
+    const Configuration read = read_configuration_file(p.configuration, box, &wrapped);
+    p.configuration_volume_fraction = volume_fraction(read);
+    p.configuration_particles = static_cast<long>(read.positions.size());
   } catch (const std::runtime_error& e) {
     c.fail(named + ": " + e.what());
   }
@@ -725,7 +727,8 @@ Schema<SolverSection> solver_schema() {
   Schema<V> s;
   s.name = "solver";
   s.fields = {
-      choice("backend", &V::backend, {{"cholmod", SolverBackend::cholmod}, {"petsc", SolverBackend::petsc}}),
+      choice("backend", &V::backend,
+             {{"auto", SolverBackend::automatic}, {"cholmod", SolverBackend::cholmod}, {"petsc", SolverBackend::petsc}}),
       choice("ordering", &V::ordering, {{"amd", Ordering::amd}, {"metis", Ordering::metis}}),
       flag("supernodal", &V::supernodal),
       integer("threads", &V::threads, 1),
@@ -750,10 +753,11 @@ Schema<SolverSection> solver_schema() {
       c.fail("petsc_options", toml_quote(v.petsc_options),
              "must be PETSc options, each starting with '-', e.g. \"-ksp_monitor -pc_factor_levels 1\"");
     // The run stops on any solve whose residual exceeds residual_limit, so a looser rtol could never pass.
-    if (v.backend == SolverBackend::petsc && v.rtol > v.residual_limit)
+    if (v.backend != SolverBackend::cholmod && v.rtol > v.residual_limit)
       c.fail("rtol", toml_float(v.rtol),
-             "must be <= solver.residual_limit (" + shortest(v.residual_limit) + ") with solver.backend = \"petsc\"");
-    const bool reusing = v.backend == SolverBackend::cholmod && v.reuse_factor_iterations > 0;
+             "must be <= solver.residual_limit (" + shortest(v.residual_limit) + ") with solver.backend = \"" +
+                 (v.backend == SolverBackend::petsc ? "petsc" : "auto") + "\"");
+    const bool reusing = v.backend != SolverBackend::petsc && v.reuse_factor_iterations > 0;
     if (reusing && v.reuse_factor_rtol > v.residual_limit)
       c.fail("reuse_factor_rtol", toml_float(v.reuse_factor_rtol),
              "must be <= solver.residual_limit (" + shortest(v.residual_limit) +
