@@ -33,7 +33,10 @@ void pin_threads(int threads, char** argv) {
   if (have && want == have) return;
   for (const char* var : {"OMP_NUM_THREADS", "OMP_THREAD_LIMIT", "OPENBLAS_NUM_THREADS", "STRIBECK_THREADS"})
     setenv(var, want.c_str(), 1);
+  // This process has printed the scene's warnings; the re-executed one reads the scene again and stays quiet.
+  setenv(stribeck::kSceneWarnedVariable, "1", 1);
   execv("/proc/self/exe", argv);
+  unsetenv(stribeck::kSceneWarnedVariable);
   // exec failed (no /proc): run on with whatever threading the libraries chose; it is recorded in the summary.
 }
 
@@ -138,6 +141,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   pin_threads(scene.solver.threads, argv);
+  unsetenv(stribeck::kSceneWarnedVariable);  // the processes this one starts read their own scenes
 
   // After pin_threads: a process must not exec itself once MPI is initialised. Only when needed, since
   // MPI start-up costs a serial CHOLMOD run about half a second.

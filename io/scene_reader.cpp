@@ -500,12 +500,15 @@ std::string resolved_path(const std::string& given, const std::string& key, cons
   return (ec ? path : absolute).lexically_normal().string();
 }
 
-// Once per file and box in a process: `run` reads its scene more than once.
+// Once per file and box in a process: `run` reads its scene more than once; and not at all in a process that
+// re-executed itself after its first reading had warned (kSceneWarnedVariable).
+// Read when the program loads, before main clears the variable for the processes this one starts.
+const bool scene_already_warned = std::getenv(kSceneWarnedVariable) != nullptr;
 void warn_once(const std::string& what, const std::string& message) {
   static std::mutex mutex;
   static std::set<std::string> warned;
   std::lock_guard<std::mutex> lock(mutex);
-  if (warned.insert(what).second) std::cerr << "stribeck: warning: " << message << "\n";
+  if (warned.insert(what).second && !scene_already_warned) std::cerr << "stribeck: warning: " << message << "\n";
 }
 
 // The files a scene names are read here with the readers a run uses, so that `check` fails exactly when

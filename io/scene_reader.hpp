@@ -32,6 +32,9 @@ struct SceneError : std::runtime_error {
 // particles.checkpoint an intact checkpoint of this version. A configuration with particles outside the box
 // is accepted, wrapped, with one warning on stderr.
 Scene read_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+// Set by a process that re-executes itself after reading its scene (its threads, app/main.cpp): the new process
+// reads the scene without repeating its warnings.
+inline constexpr const char* kSceneWarnedVariable = "STRIBECK_SCENE_WARNED";
 
 // Same, from TOML text, without reading the files it names; `source` names it in messages and locates
 // relative configuration paths.

@@ -36,6 +36,8 @@ TEST_CASE("a shortened run averages over the window that follows its strain, wit
   INFO(r.err);
   REQUIRE(r.code == 0);
   CHECK_THAT(r.err, Contains("averaging from strain 0.005"));
+  // Once, although the program reads its scene again after re-executing itself for its thread count.
+  CHECK(r.err.find("averaging from strain") == r.err.rfind("averaging from strain"));
   CHECK_THAT(r.out, Contains("averaging window"));
   std::ifstream in(dir + "/summary.json");
   const nlohmann::json s = nlohmann::json::parse(in);
