@@ -161,6 +161,16 @@ ScanFile read_scan(const ScanOptions& options) {
   return read_scan_file(options.file, {options.set, options.output, options.base, options.slurm_flags});
 }
 
+bool read_scan_or_report(const ScanOptions& options, ScanFile& scan) {
+  try {
+    scan = read_scan(options);
+    return true;
+  } catch (const ScanError& e) {
+    std::cerr << "stribeck scan: " << e.what() << "\n";
+    return false;
+  }
+}
+
 std::vector<std::string> scan_arguments(const ScanOptions& options) {
   std::error_code ec;
   const fs::path absolute = fs::absolute(options.file, ec);

@@ -40,6 +40,9 @@ CLI::App* add_scan_subcommand(CLI::App& app, ScanOptions& options);
 
 // The scan file read with the command line's additions. Throws ScanError.
 ScanFile read_scan(const ScanOptions& options);
+// The same for a command that has nothing to do without it: false, with the reason on stderr, when it is bad
+// (the caller exits 2).
+bool read_scan_or_report(const ScanOptions& options, ScanFile& scan);
 
 // The arguments after `stribeck scan` that name this scan as the command line did (the file made absolute,
 // --set, --output, --base), for the commands a Slurm job runs.

@@ -12,12 +12,7 @@ namespace stribeck {
 
 int collect_scan(const ScanOptions& options) {
   ScanFile scan;
-  try {
-    scan = read_scan(options);
-  } catch (const ScanError& e) {
-    std::cerr << "stribeck scan: " << e.what() << "\n";
-    return 2;
-  }
+  if (!read_scan_or_report(options, scan)) return 2;
   std::vector<Point> points;
   std::size_t completed = 0, failed = 0, unfinished = 0;
   for (const ScanPoint& spec : scan.points) {

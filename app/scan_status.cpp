@@ -34,12 +34,7 @@ std::map<std::size_t, QueuedTask> queued_points(const std::string& output) {
 
 int show_scan_status(const ScanOptions& options) {
   ScanFile scan;
-  try {
-    scan = read_scan(options);
-  } catch (const ScanError& e) {
-    std::cerr << "stribeck scan: " << e.what() << "\n";
-    return 2;
-  }
+  if (!read_scan_or_report(options, scan)) return 2;
   const auto queued = queued_points(scan.output);
   std::map<std::string, std::size_t> counts{{"done", 0}, {"running", 0}, {"failed", 0}, {"waiting", 0}};
   std::vector<std::string> lines;

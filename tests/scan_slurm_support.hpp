@@ -18,6 +18,13 @@
 
 namespace stribeck::testing {
 
+// A scan file over the tiny scene in `dir`, writing its points under dir/out, with `body` after the header.
+inline std::filesystem::path make_scan(const std::filesystem::path& dir, const std::string& body) {
+  write_file(dir / "tiny.toml", kTinyScene);
+  write_file(dir / "scan.toml", "base = \"tiny.toml\"\noutput = \"" + (dir / "out").string() + "\"\n" + body);
+  return dir / "scan.toml";
+}
+
 struct ScanOutcome {
   int code;
   std::string output;  // stdout and stderr

@@ -184,6 +184,17 @@ TEST_CASE("a contact that closes within the consistent step balances the force o
 // non-symmetric coupling is exercised), sticking, sliding, and either side of the transition.
 namespace {
 
+// The base motion of the pair: a squeeze and a slip along y; its slip speed sets where the friction law sits.
+Eigen::VectorXd squeeze_and_slip(double slip_speed) {
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(12);
+  v(0) = 0.02;
+  v(6) = -0.02;
+  v(1) = -0.5 * slip_speed;
+  v(7) = 0.5 * slip_speed;
+  v(5) = 0.01;
+  return v;
+}
+
 // The Assembler of a two-sphere contact scene after assemble() at dt, shear rate 0; ξ_n = 0.
 struct PairAssembly {
   Scene scene;
@@ -227,16 +238,7 @@ TEST_CASE("the consistent step's Newton matrix is the derivative of its residual
   PairAssembly pa(dt, gap);
   REQUIRE(pa.components.back()->spring_stiffness() > 0);
   Assembler& a = *pa.assembler;
-  // The base motion: a squeeze and a slip along y; its slip speed sets where the friction law sits.
-  auto motion = [](double slip_speed) {
-    Eigen::VectorXd v = Eigen::VectorXd::Zero(12);
-    v(0) = 0.02;
-    v(6) = -0.02;
-    v(1) = -0.5 * slip_speed;
-    v(7) = 0.5 * slip_speed;
-    v(5) = 0.01;
-    return v;
-  };
+  const auto motion = squeeze_and_slip;
   // The slip speed at which |k_t ξ| = c: found on the base motion by bisection of the branch.
   auto branch_at = [&](double slip_speed) {
     const Eigen::VectorXd v = motion(slip_speed);
@@ -320,12 +322,7 @@ TEST_CASE("the consistent step's potential: its slope along any direction is min
   // Φ is C¹ but its curvature jumps at the disc's edge (slip speed ≈ 0.05 here), where a central difference
   // straddling the edge errs by ε times the jump; the speeds stay clear of it.
   for (double slip_speed : {0.0, 1e-3, 0.3, 2.0}) {
-    Eigen::VectorXd v = Eigen::VectorXd::Zero(12);
-    v(0) = 0.02;
-    v(6) = -0.02;
-    v(1) = -0.5 * slip_speed;
-    v(7) = 0.5 * slip_speed;
-    v(5) = 0.01;
+    const Eigen::VectorXd v = squeeze_and_slip(slip_speed);
     for (double lag : {0.7, 1.0, 1.3}) {
       const std::vector<double> end_limits = a.coulomb_limits(v);
       REQUIRE(end_limits[0] > 0);

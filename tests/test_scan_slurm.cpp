@@ -17,6 +17,7 @@
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
+using stribeck::testing::make_scan;
 using stribeck::testing::read_file;
 using stribeck::testing::run_scan_command;
 using stribeck::testing::write_file;
@@ -26,12 +27,6 @@ namespace {
 struct TempDir : stribeck::testing::TempDir {
   explicit TempDir(const std::string& name) : stribeck::testing::TempDir("stribeck_test_scan_slurm_", name) {}
 };
-
-fs::path make_scan(const fs::path& dir, const std::string& body) {
-  write_file(dir / "tiny.toml", stribeck::testing::kTinyScene);
-  write_file(dir / "scan.toml", "base = \"tiny.toml\"\noutput = \"" + (dir / "out").string() + "\"\n" + body);
-  return dir / "scan.toml";
-}
 
 const char* kFourPoints = R"([grid]
 "flow.shear_rate" = [0.1, 1.0]
