@@ -80,7 +80,11 @@ target_link_options(stribeck_all INTERFACE "LINKER:--whole-archive" "$<TARGET_FI
                     "LINKER:--no-whole-archive")
 
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
-add_executable(stribeck ${APP_SOURCES})
+if(STRIBECK_SANITIZE)
+  # Leak suppressions for Open MPI (cmake/sanitizer_defaults.cpp), in every executable the tests start.
+  set(SANITIZER_DEFAULTS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/sanitizer_defaults.cpp)
+endif()
+add_executable(stribeck ${APP_SOURCES} ${SANITIZER_DEFAULTS})
 target_link_libraries(stribeck PRIVATE stribeck_all CLI11::CLI11)
 # Where a finished scan finds tools/plot_flow_curve.py when the binary is not installed (app/scan_picture.cpp).
 target_compile_definitions(stribeck PRIVATE STRIBECK_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tools")
@@ -91,17 +95,14 @@ add_library(catch_main STATIC tests/catch_main.cpp)
 target_link_libraries(catch_main PUBLIC Catch2::Catch2)
 
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/test_*.cpp)
-add_executable(stribeck_tests ${TEST_SOURCES})
+add_executable(stribeck_tests ${TEST_SOURCES} ${SANITIZER_DEFAULTS})
 target_link_libraries(stribeck_tests PRIVATE stribeck_all catch_main)
 target_compile_definitions(stribeck_tests PRIVATE STRIBECK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
                            STRIBECK_BINARY="$<TARGET_FILE:stribeck>")
 add_dependencies(stribeck_tests stribeck)
-# Open MPI does not free what it allocates at finalize, so LeakSanitizer would flag every test that starts
-# MPI. Those tests (PETSc, and the MPI run) keep address and UB checks but not leak checks.
+# Open MPI does not free what it allocates at finalize; a sanitizer build suppresses its leaks by library
+# (cmake/sanitizer_defaults.cpp), so the tests that start MPI keep leak checks of our own code.
 set(MPI_TEST_ENVIRONMENT "")
-if(STRIBECK_SANITIZE)
-  set(MPI_TEST_ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
-endif()
 catch_discover_tests(stribeck_tests TEST_SPEC "~[stability]~[petsc]~[slurm]" PROPERTIES LABELS unit)
 catch_discover_tests(stribeck_tests TEST_SPEC "[petsc]~[stability]~[slurm]" TEST_PREFIX "petsc:"
                      PROPERTIES LABELS unit ENVIRONMENT "${MPI_TEST_ENVIRONMENT}")

@@ -80,7 +80,7 @@ PairHistory Assembler::history_copy(std::size_t c, std::size_t p) const {
 }
 
 const PairHistory* Assembler::history(std::size_t c, std::size_t p) const {
-  if (history_slot_[c] < 0) return nullptr;
+  if (history_slot_[c] < 0 || p >= pairs_.size()) return nullptr;  // no history, or no such pair (yet)
   return &histories_[p * history_components_ + static_cast<std::size_t>(history_slot_[c])];
 }
 

@@ -128,7 +128,8 @@ class Assembler {
   const PairGeometry& geometry(std::size_t p) const { return geometry_[p]; }
   const std::vector<const PairInteraction*>& components() const { return components_; }
   const PairResponse& response(std::size_t c, std::size_t p) const { return responses_[c][p]; }
-  // Component c's history of pair p (nullptr when c keeps none), and what the components' histories say of the pair.
+  // Component c's history of pair p (nullptr when c keeps none or there is no pair p), and what the components'
+  // histories say of the pair.
   const PairHistory* history(std::size_t c, std::size_t p) const;
   PairStatus status(std::size_t p) const;
   // (U_i, Ω_i, U_j, Ω_j) of the pair from a 6N vector.

@@ -49,8 +49,6 @@ struct StepReport {
   // time.contact_step = "consistent" (docs/model.md §5.12): the convergence measure of every Newton iterate, the last
   // being that of the step kept (the full residual as a velocity, relative to the velocity scale).
   std::vector<double> newton_residuals;
-  // Hand-overs from the merit Newton to the potential Newton (time.consistent_globalisation = "switching").
-  int globalisation_switches = 0;
   // time.tolerance > 0 (docs/model.md §5.13): the step's local error estimate over its allowance τ dt, and
   // how often the step was redone because it exceeded kErrorRejectRatio.
   double error_ratio = 0;

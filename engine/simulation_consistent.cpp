@@ -53,7 +53,6 @@ bool Simulation::consistent_step(StepReport& report, const Eigen::VectorXd* exte
     bool search_failed = false;
     failure = consistent_merit_newton(report, external, from_predictor, search_failed);
     if (!report.newton_unconverged || !search_failed || globalisation == ConsistentGlobalisation::merit) break;
-    ++report.globalisation_switches;
     failure = consistent_potential_newton(report, external, 0.1 * report.newton_residuals.back());
     if (!report.newton_unconverged || !failure.empty()) break;
   }
