@@ -92,6 +92,9 @@ struct TimeSection {
   double augmentation = 1.0;  // consistent step: ρ in units of the pair's drag per step, 1/(dt w_c)
   ConsistentJacobian consistent_jacobian = ConsistentJacobian::full;
   ConsistentGlobalisation consistent_globalisation = ConsistentGlobalisation::switching;
+  // Consistent step: take Newton's full step up to three times in a row where the merit rises, returning to the
+  // best iterate if it has not fallen by then (docs/model.md §5.12); false: the Armijo search at every iterate.
+  bool consistent_watchdog = true;
 };
 
 // The interaction sections a scene names, each held as its physics component's own parameter struct

@@ -16,6 +16,12 @@ namespace stribeck {
 
 namespace {
 constexpr std::size_t kNonmonotoneMemory = 5;
+// The watchdog (Chamberlain, Powell, Lemarechal & Pedersen 1982): Newton's full step is taken up to this many
+// times in a row without the merit's sufficient decrease, because while contacts change between stick and slip
+// the merit at the full step rises though the step is on its way to the new stick/slip set (docs/model.md
+// §5.12). If the merit is not below the best iterate's by then, the iterate goes back there and the Armijo search
+// decides, so the best merit still decreases monotonically.
+constexpr int kWatchdogSteps = 3;
 std::vector<Vec3> along(const std::vector<Vec3>& x, double alpha, const std::vector<Vec3>& dx) {
   std::vector<Vec3> out(x.size());
   for (std::size_t p = 0; p < x.size(); ++p) out[p] = x[p] + alpha * dx[p];
@@ -86,6 +92,12 @@ std::string Simulation::consistent_merit_newton(StepReport& report, const Eigen:
   double last_change = std::numeric_limits<double>::infinity();
   std::vector<double> recent;  // merits of the last iterates, for the non-monotone search
   bool full_step = false;
+  // The watchdog's base: the iterate of least merit so far, to which relaxed full steps return.
+  Eigen::VectorXd best_V;
+  std::vector<Vec3> best_lambda;
+  double best_merit = std::numeric_limits<double>::infinity();
+  int relaxed_left = settings.consistent_watchdog ? kWatchdogSteps : 0;
+  bool away_from_best = false;
   std::string failure;
   for (int iteration = 0;; ++iteration) {
     auto t0 = Clock::now();
@@ -105,6 +117,20 @@ std::string Simulation::consistent_merit_newton(StepReport& report, const Eigen:
     if (report.newton_residuals.size() > static_cast<std::size_t>(max_iterations)) {
       failure = "ran out of " + std::to_string(max_iterations) + " iterations";
       break;
+    }
+    if (here.merit <= (1.0 - 1e-4) * best_merit) {
+      best_V = V;
+      best_lambda = lambda;
+      best_merit = here.merit;
+      away_from_best = false;
+      relaxed_left = settings.consistent_watchdog ? kWatchdogSteps : 0;
+    } else if (away_from_best && relaxed_left == 0) {
+      // The relaxed steps found no decrease: back to the best iterate, where the Armijo search decides.
+      V = best_V;
+      lambda = best_lambda;
+      away_from_best = false;
+      recent.clear();
+      continue;
     }
     // Newton's correction from the linearised system's residual at V, so that the solver's relative tolerance
     // is relative to it (an inexact Newton whose forcing term is that tolerance, not one relative to |b|).
@@ -133,6 +159,14 @@ std::string Simulation::consistent_merit_newton(StepReport& report, const Eigen:
       // Near round-off the linearised residual is noise and its solve cannot meet a relative tolerance.
       if (small) {
         report.newton_unconverged = false;
+      } else if (away_from_best) {
+        // A relaxed step led where the system cannot be solved: back to the best iterate, without relaxed steps.
+        V = best_V;
+        lambda = best_lambda;
+        away_from_best = false;
+        relaxed_left = 0;
+        recent.clear();
+        continue;
       } else {
         failure = "the linear solve did not converge";
       }
@@ -152,6 +186,22 @@ std::string Simulation::consistent_merit_newton(StepReport& report, const Eigen:
       recent.push_back(here.merit);
       if (recent.size() > kNonmonotoneMemory) recent.erase(recent.begin());
       const double reference = *std::max_element(recent.begin(), recent.end());
+      if (relaxed_left > 0) {
+        const double full_merit = merit(1.0);
+        ++report.line_search_evaluations;
+        if (std::isfinite(full_merit)) {
+          if (!(full_merit <= reference - 2e-4 * here.merit)) {
+            --relaxed_left;
+            away_from_best = true;
+          }
+          seconds_.assembly += seconds_since(t0);
+          V += dV;
+          lambda = along(lambda, 1.0, dlambda);
+          last_change = dV.cwiseAbs().maxCoeff();
+          full_step = true;
+          continue;
+        }
+      }
       const BacktrackingResult found = backtrack(merit, here.merit, reference);
       report.line_search_evaluations += found.evaluations;
       if (!found.accepted) {

@@ -721,6 +721,7 @@ Schema<TimeSection> time_schema() {
              {{"full", ConsistentJacobian::full}, {"spd", ConsistentJacobian::spd}}),
       choice("consistent_globalisation", &T::consistent_globalisation,
              {{"switching", ConsistentGlobalisation::switching}, {"merit", ConsistentGlobalisation::merit}}),
+      flag("consistent_watchdog", &T::consistent_watchdog),
   };
   return s;
 }

@@ -74,23 +74,17 @@ TEST_CASE("S3 φ = 0.62 frictionless k_n = 1e4 at γ̂ = 1: the long step matche
   require_all(s);
 }
 
-TEST_CASE("S5 k_n = 1e5 φ = 0.57 log decay at γ̂ = 10: measured and reported as a warning", "[stability]") {
+TEST_CASE("S5 k_n = 1e5 φ = 0.57 log decay at γ̂ = 10: the long step matches the resolved one within 10 %",
+          "[stability]") {
   CaseSpec s;
   s.name = "S5 φ = 0.57 log decay, k_n = 1e5, γ̂ = 10";
   s.scene_file = "paper/phi057_log_decay.toml";
   s.state = {kBox, "contact.kn=1e5", "flow.shear_rate=10"};
   s.long_step = kStiffLong;
-  s.eta_tolerance = 0.05;
+  s.eta_tolerance = 0.10;
   // One strain unit and three windows, not two and four: at k_n = 1e5 the long step takes about 3200 steps per
   // strain, and the full protocol alone took 14 of the label's 45 minutes.
   s.strain = 1.0;
   s.window_starts = {0.4, 0.6, 0.8};
-  const CaseResult result = run_case(s);
-  const std::vector<Condition> conditions = judge(result, 0.01);
-  print(result, conditions);
-  // Not yet a pass condition of the label: the recommended stiff setting is +10 % off at this k_n
-  // (README.md), so the case is tracked, not enforced.
-  for (const Condition& c : conditions)
-    if (!c.pass) WARN("S5 (not enforced) fails " << c.what << ": " << c.measured);
-  SUCCEED();
+  require_all(s);
 }
