@@ -3,7 +3,7 @@
 tools/step_targets.sh: OUT/rate<R>/<parent>/ holds one sweep of cases/scans/step_targets.toml per starting state.
 
     tools/step_targets.py OUT [--accuracy 0.03] [--contacts 0.1] [--sliding 0.03] [--speedup 10]
-                              [--newton N] [--overlap 1.5] [--stress] [--png FILE]
+                              [--newton N] [--overlap 1.5] [--stress] [--compact] [--png FILE]
 
 With --stress the directories are stresses σ_xy/σ0 of a stress-controlled regime (CONTROL=stress), and the
 accuracy is that of the mean rate γ̂ instead of η_r.
@@ -18,7 +18,8 @@ For every rate and setting, over the starts where the setting and the reference 
 - Newton iterations and redone steps per step; --newton, if given, is a limit on the first;
 - the worst base-sphere overlap of the setting over that of the reference, if --overlap is given.
 A setting that did not complete at some start fails at that rate. The summary counts, per setting, the rates
-where every target is met.
+where every target is met. --compact prints one row per setting instead, one cell per rate:
+"Δη_r ± s.e. % · speed-up ×", marked ✓ where every target is met and ✗ with the first target missed otherwise.
 """
 import argparse
 import glob
@@ -75,14 +76,18 @@ def evaluate(sweeps, name, ref_name, args):
     set_mean, set_err = mean_and_error([average(s, key) for s, _ in pairs])
     row["eta_ref"], row["eta_ref_err"] = ref_mean, ref_err
     row["combined"] = math.hypot(ref_err, set_err) / ref_mean if len(pairs) > 1 else float("nan")
-    row["dZ"] = statistics.fmean(average(s, "microstructure/contact_number") - average(r, "microstructure/contact_number")
-                                 for s, r in pairs)
-    row["dslide"] = statistics.fmean(average(s, "microstructure/sliding_fraction") -
-                                     average(r, "microstructure/sliding_fraction") for s, r in pairs)
+    def mean_difference(key):
+        return statistics.fmean(average(s, key) - average(r, key) for s, r in pairs)
+
+    row["dZ"] = mean_difference("microstructure/contact_number")
+    row["dslide"] = mean_difference("microstructure/sliding_fraction")
     row["seconds"] = statistics.fmean(seconds_per_strain(s) for s, _ in pairs)
     row["speedup"] = statistics.fmean(seconds_per_strain(r) for _, r in pairs) / row["seconds"]
-    row["newton"] = statistics.fmean(s.summary.get("newton_iterations", 0) / max(s.summary["steps"], 1) for s, _ in pairs)
-    row["redone"] = statistics.fmean(s.summary.get("step_retries", 0) / max(s.summary["steps"], 1) for s, _ in pairs)
+    def per_step(key):
+        return statistics.fmean(s.summary.get(key, 0) / max(s.summary["steps"], 1) for s, _ in pairs)
+
+    row["newton"] = per_step("newton_iterations")
+    row["redone"] = per_step("step_retries")
     ref_overlap = max(r.summary["worst_overlap"]["value"] for _, r in pairs)
     overlap = max(s.summary["worst_overlap"]["value"] for s, _ in pairs)
     row["overlap_ratio"] = overlap / ref_overlap if ref_overlap > 0 else (1.0 if overlap == 0 else math.inf)
@@ -116,6 +121,7 @@ def main():
     parser.add_argument("--speedup", type=float, default=10.0, help="least speed-up over the reference (10)")
     parser.add_argument("--newton", type=float, help="most Newton iterations per step")
     parser.add_argument("--overlap", type=float, help="most worst overlap over the reference's worst")
+    parser.add_argument("--compact", action="store_true", help="one row per setting, one column per rate")
     parser.add_argument("--stress", action="store_true", help="a stress-controlled regime: the accuracy of γ̂")
     parser.add_argument("--png", help="write the Pareto plot here")
     args = parser.parse_args()
@@ -124,13 +130,17 @@ def main():
     if not found:
         sys.exit(f"{args.out}: no rate<R> directories (run tools/step_targets.sh first)")
     order, labels, points = [], {}, []
-    tally = {}
+    tally, cells = {}, {}
+    out = sys.stdout
+    if args.compact:
+        sys.stdout = open(os.devnull, "w")
     ref_name = None
-    print(f"targets: |Δ{quantity}| ≤ max({100 * args.accuracy:g} %, 1 combined standard error), |ΔZ| ≤ {args.contacts:g}, "
-          f"|Δ sliding| ≤ {args.sliding:g}, speed-up ≥ {args.speedup:g}"
+    print(f"targets: |Δ{quantity}| ≤ max({100 * args.accuracy:g} %, 1 combined standard error), "
+          f"|ΔZ| ≤ {args.contacts:g}, |Δ sliding| ≤ {args.sliding:g}, speed-up ≥ {args.speedup:g}"
           + (f", Newton ≤ {args.newton:g} per step" if args.newton is not None else "")
           + (f", worst overlap ≤ {args.overlap:g}× the reference's" if args.overlap is not None else ""))
-    print(f"\n| {'σ/σ0' if args.stress else 'γ̂'} | setting | starts | Δ{quantity} (± s.e.) | combined s.e. | ΔZ | Δ sliding | s/strain | speed-up | "
+    print(f"\n| {'σ/σ0' if args.stress else 'γ̂'} | setting | starts | Δ{quantity} (± s.e.) | combined s.e. | ΔZ | "
+          "Δ sliding | s/strain | speed-up | "
           "Newton/step | redone | targets met |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for rate, path in found:
@@ -147,9 +157,12 @@ def main():
         for name in order:
             row = evaluate(sweeps, name, ref_name, args)
             label = labels[name]
+            cells[(name, rate)] = row
             if "eta" not in row:
-                print(f"| {rate:g} | {label} | 0 of {row['failed']} | {row.get('why', 'not run')} | | | | | | | | ✗ |")
-                tally.setdefault(name, [0, 0])[1] += 1
+                why = row.get("why", "not run")
+                print(f"| {rate:g} | {label} | 0 of {row['failed']} | {why} | | | | | | | | ✗ |")
+                if row["failed"] and name != ref_name:
+                    tally.setdefault(name, [0, 0])[1] += 1
                 continue
             is_ref = name == ref_name
             met = row["meets"]
@@ -163,8 +176,13 @@ def main():
             print(f"| {rate:g} | {label} | {starts} | "
                   + (f"{row['eta_ref']:.4g} ± {row['eta_ref_err']:.2g} ({quantity})" if is_ref else
                      f"{100 * row['eta']:+.1f} ± {100 * row['eta_err']:.1f} %")
-                  + f" | {100 * row['combined']:.1f} % | {row['dZ']:+.3f} | {row['dslide']:+.3f} | {row['seconds']:.3g} | "
+                  + f" | {100 * row['combined']:.1f} % | {row['dZ']:+.3f} | {row['dslide']:+.3f} | "
+                  f"{row['seconds']:.3g} | "
                   f"{row['speedup']:.2f} | {row['newton']:.2f} | {100 * row['redone']:.1f} % | {verdict} |")
+    if args.compact:
+        sys.stdout.close()
+        sys.stdout = out
+        compact(found, order, labels, cells, ref_name, args)
     print("\n| setting | rates where every target is met |")
     print("|---|---|")
     for name in order:
@@ -173,6 +191,28 @@ def main():
     if args.png and points:
         pareto(points, args.png, args)
         print(f"\n{args.png}")
+
+
+def compact(found, order, labels, cells, ref_name, args):
+    values = [rate for rate, _ in found]
+    print(f"| setting | " + " | ".join(f"{'σ/σ0' if args.stress else 'γ̂'} = {v:g}" for v in values) + " |")
+    print("|---|" + "---|" * len(values))
+    for name in order:
+        line = []
+        for v in values:
+            row = cells.get((name, v))
+            if row is None:
+                line.append("–")
+            elif "eta" not in row:
+                line.append("stopped" if row.get("failed") else "–")
+            elif name == ref_name:
+                line.append(f"{row['eta_ref']:.4g} ± {row['eta_ref_err']:.2g}, {row['seconds']:.3g} s/strain")
+            else:
+                missed = [k for k, ok in row["meets"].items() if not ok]
+                mark_text = "✓" if not missed else "✗ " + missed[0]
+                line.append(f"{100 * row['eta']:+.1f} ± {100 * row['eta_err']:.1f} % · "
+                            f"{row['speedup']:.2g}× {mark_text}")
+        print(f"| {labels[name]} | " + " | ".join(line) + " |")
 
 
 def pareto(points, png, args):
@@ -185,19 +225,23 @@ def pareto(points, png, args):
     ax.axvline(args.speedup, color="0.5", ls="--", lw=0.8, label=f"speed-up {args.speedup:g}×")
     colours, labelled = {}, set()
     for rate, label, row in points:
-        colour = colours.setdefault(label, f"C{len(colours) % 10}")
+        colour = colours.setdefault(label, plt.cm.tab20(len(colours) % 20))
         ax.errorbar(row["speedup"], 100 * row["eta"], yerr=100 * row["eta_err"], fmt="o", ms=4, color=colour,
                     capsize=2, label=None if label in labelled else label)
         labelled.add(label)
         ax.annotate(f"{rate:g}", (row["speedup"], 100 * row["eta"]), fontsize=6, xytext=(3, 2),
                     textcoords="offset points", color=colour)
     ax.set_xscale("log")
+    # Linear within a few percent, where the targets are; logarithmic beyond, where intermittent bursts put a few
+    # windows.
+    ax.set_yscale("symlog", linthresh=10)
     ax.set_xlabel("speed-up over the reference (its wall time per strain / the setting's)")
     ax.set_ylabel((r"$(\dot\gamma - \dot\gamma^{ref}) / \dot\gamma^{ref}$" if args.stress else
                    r"$(\eta_r - \eta_r^{ref}) / \eta_r^{ref}$") + "  [%]")
-    ax.set_title(f"each point one {'stress (labelled σ/σ0)' if args.stress else 'rate (labelled γ̂)'}, mean over starts; error bars: standard error over starts",
+    what = "stress (labelled σ/σ0)" if args.stress else "rate (labelled γ̂)"
+    ax.set_title(f"each point one {what}, mean over starts; error bars: standard error over starts",
                  fontsize=8)
-    ax.legend(fontsize=7, loc="best")
+    ax.legend(fontsize=6, loc="center left", bbox_to_anchor=(1.01, 0.5))
     fig.tight_layout()
     fig.savefig(png, dpi=120, bbox_inches="tight")
 

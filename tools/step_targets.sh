@@ -46,7 +46,11 @@ for rate in $rates; do
   echo "$(date +%T) windows rate $rate"
   # accuracy_windows.sh sets the window's shear rate; under stress control that is only the first guess of the
   # rate, and the stress is the parent's.
-  if [ "$control" = rate ]; then window_rate=$rate; else window_rate=$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['averages']['shear_rate']['mean'])" "${parents[0]}/summary.json"); fi
+  window_rate=$rate
+  if [ "$control" = stress ]; then
+    window_rate=$(/usr/bin/python3 -c "import json, sys; print(json.load(open(sys.argv[1]))['averages']['shear_rate']['mean'])" \
+      "${parents[0]}/summary.json")
+  fi
   "$here/accuracy_windows.sh" "$sweep" "$out/rate$rate" "$window_rate" "$window" 0 \
     "${parents[@]}" > "$out/rate$rate.md" 2>&1
 done
