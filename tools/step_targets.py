@@ -139,7 +139,8 @@ def main():
           f"|ΔZ| ≤ {args.contacts:g}, |Δ sliding| ≤ {args.sliding:g}, speed-up ≥ {args.speedup:g}"
           + (f", Newton ≤ {args.newton:g} per step" if args.newton is not None else "")
           + (f", worst overlap ≤ {args.overlap:g}× the reference's" if args.overlap is not None else ""))
-    print(f"\n| {'σ/σ0' if args.stress else 'γ̂'} | setting | starts | Δ{quantity} (± s.e.) | combined s.e. | ΔZ | "
+    axis = "σ/σ0" if args.stress else "γ̂"
+    print(f"\n| {axis} | setting | starts | Δ{quantity} (± s.e.) | combined s.e. | ΔZ | "
           "Δ sliding | s/strain | speed-up | "
           "Newton/step | redone | targets met |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
