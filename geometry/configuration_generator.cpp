@@ -402,13 +402,48 @@ std::vector<Vec3> random_positions(std::size_t n, const Vec3& L, unsigned long s
   return x;
 }
 
-std::vector<Vec3> place_without_overlap(const std::vector<double>& radii, const Vec3& L, const ConfigurationRequest& q) {
+// Renumbers the particles by cell, cells about kOrderCell wide, z slowest and x fastest, keeping the random order
+// within a cell (a stable counting sort). Particles close in space are then close in memory, so that the per-pair
+// loops of a large system (neighbour search, assembly, the matrix products of CG) gather from cache: in a random
+// numbering a step of N = 10⁵ took 1.35 times as long (docs/scaling.md). Shear along x moves a particle along
+// its own (z, y) row of cells, so the numbering keeps its locality over many strain units.
+constexpr double kOrderCell = 2.5;
+// Below this the per-particle arrays fit in cache and the numbering gained nothing measurable (N = 10⁴: the same
+// within the noise); leaving smaller configurations in their random numbering keeps them, and every result
+// computed from them, bit for bit what earlier versions generated.
+constexpr std::size_t kSpatialOrderFrom = 10000;
+
+void number_in_spatial_order(std::vector<Vec3>& x, std::vector<double>& radii, const Vec3& L) {
+  int cells[3];
+  for (int k = 0; k < 3; ++k) cells[k] = std::max(1, static_cast<int>(L[k] / kOrderCell));
+  auto coordinate = [&](double v, int k) { return std::min(cells[k] - 1, static_cast<int>(v / L[k] * cells[k])); };
+  const std::size_t n = x.size();
+  std::vector<int> cell(n);
+  std::vector<std::size_t> start(static_cast<std::size_t>(cells[0]) * cells[1] * cells[2] + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    cell[i] = (coordinate(x[i].z(), 2) * cells[1] + coordinate(x[i].y(), 1)) * cells[0] + coordinate(x[i].x(), 0);
+    ++start[cell[i] + 1];
+  }
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<Vec3> sorted_x(n);
+  std::vector<double> sorted_radii(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t to = start[cell[i]]++;
+    sorted_x[to] = x[i];
+    sorted_radii[to] = radii[i];
+  }
+  x.swap(sorted_x);
+  radii.swap(sorted_radii);
+}
+
+std::vector<Vec3> place_without_overlap(std::vector<Vec3> start, const std::vector<double>& radii, const Vec3& L,
+                                        const ConfigurationRequest& q) {
   std::vector<double> padded(radii.size());
   for (std::size_t i = 0; i < radii.size(); ++i) padded[i] = radii[i] + 0.5 * (q.min_gap + kPairSlack);
   check_box_size(L, *std::max_element(padded.begin(), padded.end()));
   const double target = padded_fraction(padded, L);
 
-  OverlapRelaxer relaxer(random_positions(radii.size(), L, q.seed), padded, L);
+  OverlapRelaxer relaxer(std::move(start), padded, L);
   // Grow the spheres at fixed box: φ scales with the cube of the radius scale.
   for (double phi = std::min(kStartFraction, target); phi < target; phi = std::min(target, phi * (1.0 + kGrowthPerStage))) {
     relaxer.set_scale(std::cbrt(phi / target));
@@ -447,7 +482,10 @@ Configuration generate_configuration(const ConfigurationRequest& request) {
   config.box = plan.box;
   config.radii = species_radii(plan.counts, request.radii);
   if (config.radii.empty()) fail("the box holds no particle at volume fraction " + str(request.volume_fraction));
-  config.positions = place_without_overlap(config.radii, config.box, request);
+  // Random centres, then (for a large system) numbered in space with their radii, so that the species stay mixed.
+  std::vector<Vec3> start = random_positions(config.radii.size(), config.box, request.seed);
+  if (config.radii.size() >= kSpatialOrderFrom) number_in_spatial_order(start, config.radii, config.box);
+  config.positions = place_without_overlap(std::move(start), config.radii, config.box, request);
 
   const double gap = minimum_surface_gap(config, request.min_gap + 1.0);
   if (gap < request.min_gap)

@@ -31,7 +31,8 @@ struct ConfigurationRequest {
 
 // Exactly one of count and box must be given. With count, species counts follow the number fractions
 // w_k/a_k³ (largest remainder) and the cubic box is sized so that φ is the target to rounding; with box,
-// the counts are those whose φ is closest to the target. Same request, same bits.
+// the counts are those whose φ is closest to the target. From 10⁴ particles they are numbered in spatial order
+// (cells along z, then y, then x) rather than by species. Same request, same bits.
 // Throws std::runtime_error if the request is invalid or the gaps cannot be opened at this φ.
 Configuration generate_configuration(const ConfigurationRequest& request);
 
