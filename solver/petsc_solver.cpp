@@ -102,10 +102,13 @@ struct PetscSolver::Impl {
   PetscInt bs = 1, row0 = 0, row1 = 0;
   std::vector<PetscInt> row_ptr, cols;  // our rows, both triangles, sorted, global column numbers
   std::vector<int> source;              // for each entry of cols: its index in SymmetricCsc::values
-  std::vector<PetscScalar> row_values;
-  // AIJ stores our rows in our order (off-rank columns apart), so after the first assembly values can be
-  // written straight into its arrays: MatSetValues' per-entry search was a third of an ICC solve.
-  bool layout_checked = false, direct = false;
+  std::vector<PetscScalar> row_values;  // one row's values for MatSetValues
+  // AIJ is given our rows as they are, so values are written straight into its arrays: MatSetValues'
+  // per-entry search was a third of an ICC solve. The walk that built cols finds every entry's place again
+  // from where each row starts in the diagonal (our columns) and off-diagonal part, so cols goes once AIJ has
+  // it and source and row_values are never made: 16 bytes an entry less, 7 GiB at N = 10⁶.
+  bool direct = false;
+  std::vector<PetscInt> diagonal_start, off_diagonal_start, diagonal_next, off_diagonal_next;
 
   long matrix_builds = 0, pc_builds = 0;
   bool pc_current = false;  // a preconditioner exists for the current pattern
@@ -129,6 +132,7 @@ struct PetscSolver::Impl {
   void destroy_matrix();
   void destroy_all();
   void insert_values(const SymmetricCsc& A);
+  void keep_row_starts_only();  // after the layout check, for direct writes
   bool same_layout() const;
 };
 
@@ -225,7 +229,7 @@ void PetscSolver::Impl::destroy_all() {
 
 void PetscSolver::Impl::build_matrix(const SymmetricCsc& A) {
   destroy_matrix();
-  layout_checked = direct = false;
+  direct = false;
   n = A.n;
   // Whole 6×6 blocks per rank keep a particle's rows together, which pbjacobi and gamg rely on.
   bs = n % 6 == 0 ? 6 : 1;
@@ -234,6 +238,14 @@ void PetscSolver::Impl::build_matrix(const SymmetricCsc& A) {
   row1 = row0 + bs * (share + (rank < extra ? 1 : 0));
   const PetscInt local = row1 - row0;
   auto mine = [&](PetscInt r) { return r >= row0 && r < row1; };
+
+  check(MatCreate(PETSC_COMM_WORLD, &matrix), "MatCreate");
+  check(MatSetSizes(matrix, local, local, n, n), "MatSetSizes");
+  check(MatSetBlockSize(matrix, bs), "MatSetBlockSize");
+  check(MatSetType(matrix, MATAIJ), "MatSetType");
+  check(MatSetFromOptions(matrix), "matrix options");
+  PetscBool aij = PETSC_FALSE;
+  PetscObjectTypeCompareAny(reinterpret_cast<PetscObject>(matrix), &aij, MATSEQAIJ, MATMPIAIJ, "");
 
   // Both triangles of our rows from the lower triangle. Walking the columns in order appends to row i
   // first its lower entries (columns c < i, in order) and then, at column i, its diagonal and upper
@@ -247,55 +259,54 @@ void PetscSolver::Impl::build_matrix(const SymmetricCsc& A) {
     }
   for (PetscInt i = 0; i < local; ++i) row_ptr[i + 1] += row_ptr[i];
   cols.resize(row_ptr[local]);
-  source.resize(row_ptr[local]);
-  row_values.resize(row_ptr[local]);
+  // Only the MatSetValues path (matrix types other than AIJ) needs to know where each value comes from.
+  source.resize(aij ? 0 : row_ptr[local]);
+  PetscInt longest = 0;
+  for (PetscInt i = 0; i < local; ++i) longest = std::max(longest, row_ptr[i + 1] - row_ptr[i]);
+  row_values.resize(aij ? 0 : longest);
   std::vector<PetscInt> next(row_ptr.begin(), row_ptr.end() - 1);
   for (int c = 0; c < n; ++c)
     for (int k = A.colptr[c]; k < A.colptr[c + 1]; ++k) {
       const int r = A.rowind[k];
       if (mine(r)) {
-        cols[next[r - row0]] = c;
-        source[next[r - row0]++] = k;
+        if (!aij) source[next[r - row0]] = k;
+        cols[next[r - row0]++] = c;
       }
       if (r != c && mine(c)) {
-        cols[next[c - row0]] = r;
-        source[next[c - row0]++] = k;
+        if (!aij) source[next[c - row0]] = k;
+        cols[next[c - row0]++] = r;
       }
     }
 
-  // Exact preallocation for every matrix type -mat_type may choose: scalar rows for AIJ, block rows
-  // (all blocks, or upper blocks only) for BAIJ and SBAIJ; calls for other types are no-ops in PETSc.
-  std::vector<PetscInt> d_nnz(local, 0), o_nnz(local, 0);
-  for (PetscInt i = 0; i < local; ++i)
-    for (PetscInt k = row_ptr[i]; k < row_ptr[i + 1]; ++k) (mine(cols[k]) ? d_nnz : o_nnz)[i]++;
-  const PetscInt local_blocks = local / bs;
-  std::vector<PetscInt> d_blk(local_blocks, 0), o_blk(local_blocks, 0), d_upper(local_blocks, 0),
-      o_upper(local_blocks, 0);
-  std::vector<PetscInt> seen(blocks, -1);
-  for (PetscInt ib = 0; ib < local_blocks; ++ib) {
-    const PetscInt block_row = row0 / bs + ib;
-    for (PetscInt i = ib * bs; i < (ib + 1) * bs; ++i)
-      for (PetscInt k = row_ptr[i]; k < row_ptr[i + 1]; ++k) {
-        const PetscInt block_col = cols[k] / bs;
-        if (seen[block_col] == ib) continue;
-        seen[block_col] = ib;
-        const bool diag = mine(cols[k]);
-        (diag ? d_blk : o_blk)[ib]++;
-        if (block_col >= block_row) (diag ? d_upper : o_upper)[ib]++;
-      }
+  if (aij) {
+    // AIJ takes our rows as they are (zeros), so that values go straight into its arrays from the first solve
+    // on and cols can go at once; the other call is a no-op for the other of the two types.
+    check(MatSeqAIJSetPreallocationCSR(matrix, row_ptr.data(), cols.data(), nullptr), "preallocation");
+    check(MatMPIAIJSetPreallocationCSR(matrix, row_ptr.data(), cols.data(), nullptr), "preallocation");
+  } else {
+    // Exact preallocation for every other type -mat_type may choose: block rows (all blocks, or upper blocks
+    // only) for BAIJ and SBAIJ; calls for other types are no-ops in PETSc.
+    const PetscInt local_blocks = local / bs;
+    std::vector<PetscInt> d_blk(local_blocks, 0), o_blk(local_blocks, 0), d_upper(local_blocks, 0),
+        o_upper(local_blocks, 0);
+    std::vector<PetscInt> seen(blocks, -1);
+    for (PetscInt ib = 0; ib < local_blocks; ++ib) {
+      const PetscInt block_row = row0 / bs + ib;
+      for (PetscInt i = ib * bs; i < (ib + 1) * bs; ++i)
+        for (PetscInt k = row_ptr[i]; k < row_ptr[i + 1]; ++k) {
+          const PetscInt block_col = cols[k] / bs;
+          if (seen[block_col] == ib) continue;
+          seen[block_col] = ib;
+          const bool diag = mine(cols[k]);
+          (diag ? d_blk : o_blk)[ib]++;
+          if (block_col >= block_row) (diag ? d_upper : o_upper)[ib]++;
+        }
+    }
+    check(MatSeqBAIJSetPreallocation(matrix, bs, 0, d_blk.data()), "preallocation");
+    check(MatMPIBAIJSetPreallocation(matrix, bs, 0, d_blk.data(), 0, o_blk.data()), "preallocation");
+    check(MatSeqSBAIJSetPreallocation(matrix, bs, 0, d_upper.data()), "preallocation");
+    check(MatMPISBAIJSetPreallocation(matrix, bs, 0, d_upper.data(), 0, o_upper.data()), "preallocation");
   }
-
-  check(MatCreate(PETSC_COMM_WORLD, &matrix), "MatCreate");
-  check(MatSetSizes(matrix, local, local, n, n), "MatSetSizes");
-  check(MatSetBlockSize(matrix, bs), "MatSetBlockSize");
-  check(MatSetType(matrix, MATAIJ), "MatSetType");
-  check(MatSetFromOptions(matrix), "matrix options");
-  check(MatSeqAIJSetPreallocation(matrix, 0, d_nnz.data()), "preallocation");
-  check(MatMPIAIJSetPreallocation(matrix, 0, d_nnz.data(), 0, o_nnz.data()), "preallocation");
-  check(MatSeqBAIJSetPreallocation(matrix, bs, 0, d_blk.data()), "preallocation");
-  check(MatMPIBAIJSetPreallocation(matrix, bs, 0, d_blk.data(), 0, o_blk.data()), "preallocation");
-  check(MatSeqSBAIJSetPreallocation(matrix, bs, 0, d_upper.data()), "preallocation");
-  check(MatMPISBAIJSetPreallocation(matrix, bs, 0, d_upper.data(), 0, o_upper.data()), "preallocation");
   PetscBool sbaij = PETSC_FALSE;
   PetscObjectTypeCompareAny(reinterpret_cast<PetscObject>(matrix), &sbaij, MATSEQSBAIJ, MATMPISBAIJ, "");
   if (sbaij) check(MatSetOption(matrix, MAT_IGNORE_LOWER_TRIANGULAR, PETSC_TRUE), "MatSetOption");
@@ -307,6 +318,11 @@ void PetscSolver::Impl::build_matrix(const SymmetricCsc& A) {
     MatSetOption(matrix, hint, PETSC_TRUE);
   check(MatCreateVecs(matrix, &x, &b), "MatCreateVecs");
   if (size > 1) check(VecScatterCreateToAll(x, &gather, &x_all), "VecScatterCreateToAll");
+  if (aij) {
+    if (!same_layout()) throw std::runtime_error("PETSc: AIJ did not keep the rows it was given");
+    direct = true;
+    keep_row_starts_only();
+  }
 
   // A fresh KSP rather than KSPSetOperators on the old one: a PC must not reuse symbolic factors (ICC,
   // Cholesky, GAMG aggregates) of the previous pattern, and PETSc cannot always tell a new pattern apart.
@@ -349,35 +365,56 @@ bool PetscSolver::Impl::same_layout() const {
 }
 
 void PetscSolver::Impl::insert_values(const SymmetricCsc& A) {
-  for (std::size_t k = 0; k < source.size(); ++k) row_values[k] = A.values[source[k]];
   if (direct) {
     Mat diag = matrix, off = nullptr;
     if (size > 1) check(MatMPIAIJGetSeqAIJ(matrix, &diag, &off, nullptr), "MatMPIAIJGetSeqAIJ");
     PetscScalar *d = nullptr, *o = nullptr;
     check(MatSeqAIJGetArray(diag, &d), "MatSeqAIJGetArray");
     if (off) check(MatSeqAIJGetArray(off, &o), "MatSeqAIJGetArray");
-    for (std::size_t k = 0; k < cols.size(); ++k) {
-      if (cols[k] >= row0 && cols[k] < row1) *d++ = row_values[k];
-      else *o++ = row_values[k];
-    }
+    diagonal_next = diagonal_start;
+    off_diagonal_next = off_diagonal_start;
+    auto mine = [&](PetscInt r) { return r >= row0 && r < row1; };
+    auto put = [&](PetscInt row, PetscInt column, PetscScalar v) {
+      const PetscInt i = row - row0;
+      if (mine(column)) d[diagonal_next[i]++] = v;
+      else o[off_diagonal_next[i]++] = v;
+    };
+    // The walk of build_matrix: the same entries in the same order.
+    for (int c = 0; c < A.n; ++c)
+      for (int k = A.colptr[c]; k < A.colptr[c + 1]; ++k) {
+        const int r = A.rowind[k];
+        if (mine(r)) put(r, c, A.values[k]);
+        if (r != c && mine(c)) put(c, r, A.values[k]);
+      }
     if (off) check(MatSeqAIJRestoreArray(off, &o), "MatSeqAIJRestoreArray");
     check(MatSeqAIJRestoreArray(diag, &d), "MatSeqAIJRestoreArray");
   } else {
     const PetscInt local = row1 - row0;
     for (PetscInt i = 0; i < local; ++i) {
-      const PetscInt row = row0 + i;
-      check(MatSetValues(matrix, 1, &row, row_ptr[i + 1] - row_ptr[i], &cols[row_ptr[i]], &row_values[row_ptr[i]],
-                         INSERT_VALUES),
+      const PetscInt row = row0 + i, length = row_ptr[i + 1] - row_ptr[i];
+      for (PetscInt k = 0; k < length; ++k) row_values[k] = A.values[source[row_ptr[i] + k]];
+      check(MatSetValues(matrix, 1, &row, length, &cols[row_ptr[i]], row_values.data(), INSERT_VALUES),
             "MatSetValues");
     }
   }
   // Also after a direct write: it marks the matrix changed, which is how a PC knows to rebuild.
   check(MatAssemblyBegin(matrix, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
   check(MatAssemblyEnd(matrix, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
-  if (!layout_checked) {
-    direct = same_layout();
-    layout_checked = true;
+}
+
+void PetscSolver::Impl::keep_row_starts_only() {
+  const PetscInt local = row1 - row0;
+  diagonal_start.assign(local, 0);
+  off_diagonal_start.assign(local, 0);
+  PetscInt on = 0, away = 0;
+  for (PetscInt i = 0; i < local; ++i) {
+    diagonal_start[i] = on;
+    off_diagonal_start[i] = away;
+    for (PetscInt k = row_ptr[i]; k < row_ptr[i + 1]; ++k) (cols[k] >= row0 && cols[k] < row1 ? on : away)++;
   }
+  std::vector<PetscInt>().swap(cols);
+  std::vector<int>().swap(source);
+  std::vector<PetscScalar>().swap(row_values);
 }
 
 PetscSolver::PetscSolver(const PetscSolverOptions& options) : impl_(std::make_unique<Impl>()) {
