@@ -48,7 +48,10 @@ void Assembler::set_pairs(int n_particles, const std::vector<IndexPair>& pairs, 
   pattern_.build(n_particles, pairs_, pattern_changed);
   geometry_.resize(pairs_.size());
   law_direction_.resize(pairs_.size());
-  friction_lin_.assign(pairs_.size(), FrictionLinearisation{});
+  // Only the consistent step linearises friction: its first linearisation after a rebuild sizes this (168 bytes a
+  // pair, 1 GiB at N = 10⁶ that the default scheme would carry unused).
+  friction_lin_.clear();
+  friction_linearised_ = false;
   for (auto& r : responses_) r.resize(pairs_.size());
   rhs_ = Eigen::VectorXd::Zero(6 * n_particles);
 }
@@ -77,6 +80,12 @@ PairHistory& Assembler::history_of(std::size_t c, std::size_t p, PairHistory& sc
 PairHistory Assembler::history_copy(std::size_t c, std::size_t p) const {
   const PairHistory* h = history(c, p);
   return h ? *h : PairHistory{};
+}
+
+const Mat3* Assembler::tangential_tangent(std::size_t c, std::size_t p) const {
+  if (!friction_linearised_ || static_cast<int>(c) != friction_component_) return nullptr;
+  const Mat3& t = friction_lin_[p].law.tangent;
+  return t.squaredNorm() != 0 ? &t : nullptr;
 }
 
 const PairHistory* Assembler::history(std::size_t c, std::size_t p) const {
@@ -112,6 +121,7 @@ Vector12 Assembler::gather(std::size_t p, const Eigen::VectorXd& v) const {
 void Assembler::assemble(const AssemblyParameters& params, const std::vector<double>& radii,
                          const Eigen::VectorXd& previous, const Eigen::VectorXd* external) {
   params_ = params;
+  friction_linearised_ = false;
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
     const PairGeometry& g = geometry_[p];
     const PairKinematics before = pair_kinematics(g, gather(p, previous) + affine_velocity(g.d, params.shear_rate));
@@ -220,8 +230,8 @@ void Assembler::build_system(const std::vector<double>& radii, const Eigen::Vect
     bool block_used = false;
     for (std::size_t c = 0; c < components_.size(); ++c) {
       const PairResponse& r = responses_[c][p];
-      const bool stiff =
-          params_.implicit && (r.normal_stiffness > 0 || r.tangential_stiffness > 0 || r.has_tangential_tangent());
+      const Mat3* tangent = tangential_tangent(c, p);
+      const bool stiff = params_.implicit && (r.normal_stiffness > 0 || r.tangential_stiffness > 0 || tangent);
       if (!r.has_resistance && !stiff) continue;
       if (!block_used) {
         block.setZero();
@@ -237,9 +247,9 @@ void Assembler::build_system(const std::vector<double>& radii, const Eigen::Vect
         const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
         block.noalias() += params_.dt * r.tangential_stiffness * S.transpose() * S;
       }
-      if (r.has_tangential_tangent()) {
+      if (tangent) {
         const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
-        block.noalias() += params_.dt * S.transpose() * r.tangential_tangent * S;
+        block.noalias() += params_.dt * S.transpose() * *tangent * S;
       }
       if (couples_sliding(params_, r)) {
         const Vector12 t = params_.dt * r.normal_stiffness * sliding_per_normal(g, r);
@@ -272,7 +282,7 @@ Eigen::VectorXd Assembler::rhs_at(double shear_rate, const Eigen::VectorXd* exte
     bool used = false;
     for (std::size_t c = 0; c < components_.size(); ++c) {
       const PairResponse& r = responses_[c][p];
-      if (!r.active()) continue;
+      if (!active(c, p)) continue;
       used = true;
       if (r.has_resistance)
         force -= resistance_block(g.n, r.resistance) * strain_velocity(g.n, g.ai, g.aj, shear_rate);
@@ -286,9 +296,9 @@ Eigen::VectorXd Assembler::rhs_at(double shear_rate, const Eigen::VectorXd* exte
         const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
         force -= params_.dt * r.tangential_stiffness * S.transpose() * (S * v_aff);
       }
-      if (r.has_tangential_tangent()) {
+      if (const Mat3* tangent = tangential_tangent(c, p)) {
         const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
-        force -= params_.dt * S.transpose() * (r.tangential_tangent * (S * v_aff));
+        force -= params_.dt * S.transpose() * (*tangent * (S * v_aff));
       }
       if (couples_sliding(params_, r)) force += sliding_coupling_force(g, law_direction_[p], r, params_.dt, v_aff);
     }
@@ -304,7 +314,7 @@ Vector12 Assembler::end_of_step_force(std::size_t c, std::size_t p, const Eigen:
   const PairResponse& r = responses_[c][p];
   const PairGeometry& g = geometry_[p];
   Vector12 f = Vector12::Zero();
-  if (!r.active()) return f;
+  if (!active(c, p)) return f;
   const bool normal = part != ForcePart::tangential, tangential = part != ForcePart::normal;
   const Vector12 v = gather(p, velocity);
   if (r.has_resistance && part == ForcePart::all)
@@ -320,9 +330,10 @@ Vector12 Assembler::end_of_step_force(std::size_t c, std::size_t p, const Eigen:
     const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
     f -= params_.dt * r.tangential_stiffness * S.transpose() * (S * vt);
   }
-  if (tangential && r.has_tangential_tangent()) {
+  const Mat3* tangent = tangential_tangent(c, p);
+  if (tangential && tangent) {
     const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
-    f -= params_.dt * S.transpose() * (r.tangential_tangent * (S * vt));
+    f -= params_.dt * S.transpose() * (*tangent * (S * vt));
   }
   if (tangential && couples_sliding(params_, r)) f += sliding_coupling_force(g, law_direction_[p], r, params_.dt, vt);
   return f;

@@ -128,6 +128,16 @@ class Assembler {
   const PairGeometry& geometry(std::size_t p) const { return geometry_[p]; }
   const std::vector<const PairInteraction*>& components() const { return components_; }
   const PairResponse& response(std::size_t c, std::size_t p) const { return responses_[c][p]; }
+  // The consistent step's tangent dF_t/dξ_t of component c's return mapping at pair p (symmetric PSD, in the
+  // tangent plane at x^n), treated implicitly like tangential_stiffness: the force on i is F_t + T dt S (V + V_aff)
+  // (docs/model.md §5.12). Only the friction component has one, from linearise_consistent to the next assemble();
+  // null otherwise or where it is zero. It is kept with the friction linearisation rather than in every
+  // PairResponse, where it took 72 of 216 bytes for every component of every pair (2 GiB at N = 10⁶).
+  const Mat3* tangential_tangent(std::size_t c, std::size_t p) const;
+  // Whether component c contributes to pair p: its response is active or it has a tangent.
+  bool active(std::size_t c, std::size_t p) const {
+    return responses_[c][p].active() || tangential_tangent(c, p) != nullptr;
+  }
   // Component c's history of pair p (nullptr when c keeps none or there is no pair p), and what the components'
   // histories say of the pair.
   const PairHistory* history(std::size_t c, std::size_t p) const;
@@ -185,6 +195,7 @@ class Assembler {
     double rate = 0;      // b·V of the linearisation point, b along the end-of-step direction
   };
   std::vector<FrictionLinearisation> friction_lin_;
+  bool friction_linearised_ = false;  // friction_lin_'s tangents are part of the system (tangential_tangent)
   Vec3 trial_spring(std::size_t p, const Vector12& v) const;  // ξ_n + dt S v, v with the affine part
   Vec3 start_spring(std::size_t p) const;                     // ξ_n of the friction component
   double augmented_stiffness(std::size_t p, double kt) const;  // ρ of pair p

@@ -76,6 +76,7 @@ void Assembler::linearise_consistent(const std::vector<double>& radii, const Eig
                                      double augmentation, bool full, const Eigen::VectorXd* predicted) {
   const double dt = params_.dt;
   augmentation_ = augmentation;
+  if (friction_lin_.empty()) friction_lin_.assign(pairs_.size(), FrictionLinearisation{});
   std::vector<Eigen::Triplet<double>> correction;
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
     const PairGeometry& g = geometry_[p];
@@ -98,7 +99,6 @@ void Assembler::linearise_consistent(const std::vector<double>& radii, const Eig
       r.tangential_force.setZero();
       r.tangential_stiffness = 0;
       r.tangential_per_normal.setZero();
-      r.tangential_tangent.setZero();
       if (static_cast<int>(c) != friction_component_) continue;
       const double kt = components_[c]->spring_stiffness();
       const CoulombLimit limit = limit_at(p, at);
@@ -109,7 +109,6 @@ void Assembler::linearise_consistent(const std::vector<double>& radii, const Eig
       f.coupling = 0;
       // λ' = constant + T (ξ_n + dt S V') + ŝ (c' - c): the spring part in the x^n form of the springs.
       r.tangential_force = f.law.constant + f.law.tangent * start_spring(p);
-      r.tangential_tangent = f.law.tangent;
       if (full && f.law.branch == FrictionBranch::slip && law.normal_stiffness > 0 && limit.per_normal != 0) {
         // c' - c = (dc/dF_n)(F_n' - F_n) = -(dc/dF_n) dt k'_n (b·V' - rate): the implicit-sliding coupling's form.
         f.coupling = limit.per_normal * dt * law.normal_stiffness;
@@ -129,6 +128,7 @@ void Assembler::linearise_consistent(const std::vector<double>& radii, const Eig
           for (int b = 0; b < 3; ++b)
             correction.emplace_back(base[row] + a, base[col] + b, (row == col ? 1.0 : -1.0) * K(a, b));
   }
+  friction_linearised_ = friction_component_ >= 0;  // every pair's f.law is set: its tangent enters the system
   build_system(radii, external);
   if (correction.empty()) return;
   const Eigen::Index n = rhs_.size();
@@ -143,7 +143,7 @@ void Assembler::linearise_consistent(const std::vector<double>& radii, const Eig
 
 std::vector<Vec3> Assembler::friction_update(const Eigen::VectorXd& solved) const {
   std::vector<Vec3> out(pairs_.size(), Vec3::Zero());
-  if (friction_component_ < 0) return out;
+  if (friction_component_ < 0 || friction_lin_.empty()) return out;  // no linearisation since the rebuild
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
     const FrictionLinearisation& f = friction_lin_[p];
     if (f.law.branch == FrictionBranch::free) continue;
@@ -183,7 +183,8 @@ Assembler::ConsistentResidual Assembler::consistent_residual(const Eigen::Vector
       f += normal_law_correction(c, p, at, b_law, b_at, rate);  // the consistent step is implicit
       if (static_cast<int>(c) != friction_component_) continue;
       const Vec3 trial = trial_spring(p, v);
-      Vec3 linearised_friction = lin.tangential_force + lin.tangential_tangent * (trial - start_spring(p));
+      Vec3 linearised_friction = lin.tangential_force;
+      if (const Mat3* tangent = tangential_tangent(c, p)) linearised_friction += *tangent * (trial - start_spring(p));
       if (lin.tangential_per_normal.squaredNorm() > 0 && lin.normal_stiffness > 0)
         linearised_friction -= dt * lin.normal_stiffness * rate * lin.tangential_per_normal;
       f += generalised_force(g, 0.0, friction[p] - linearised_friction);
@@ -202,7 +203,7 @@ Assembler::ConsistentResidual Assembler::consistent_residual(const Eigen::Vector
 
 std::vector<FrictionBranch> Assembler::friction_branches() const {
   std::vector<FrictionBranch> out(pairs_.size(), FrictionBranch::free);
-  for (std::size_t p = 0; p < pairs_.size(); ++p) out[p] = friction_lin_[p].law.branch;
+  for (std::size_t p = 0; p < friction_lin_.size(); ++p) out[p] = friction_lin_[p].law.branch;
   return out;
 }
 

@@ -28,7 +28,7 @@ EnergyRates energy_rates(const Assembler& assembler, const Eigen::VectorXd& velo
     const Vector12 total = v + affine_velocity(g.d, shear_rate);
     for (std::size_t c = 0; c < components.size(); ++c) {
       const PairResponse& r = assembler.response(c, p);
-      if (!r.active()) continue;
+      if (!assembler.active(c, p)) continue;
       if (r.has_resistance) {
         // Lubrication acts on V' + V_E (docs/model.md §3); the force is −R_pair (V' + V_E).
         const Vector12 strained = v + strain_velocity(g.n, g.ai, g.aj, shear_rate);
@@ -36,10 +36,11 @@ EnergyRates energy_rates(const Assembler& assembler, const Eigen::VectorXd& velo
         continue;
       }
       e.normal -= assembler.end_of_step_force(c, p, velocity, Assembler::ForcePart::normal).dot(total);
-      if (r.tangential_force.squaredNorm() == 0 && r.tangential_stiffness == 0 && !r.has_tangential_tangent()) continue;
+      const bool tangent = assembler.tangential_tangent(c, p) != nullptr;
+      if (r.tangential_force.squaredNorm() == 0 && r.tangential_stiffness == 0 && !tangent) continue;
       const double power = -assembler.end_of_step_force(c, p, velocity, Assembler::ForcePart::tangential).dot(total);
       // A contact assembled without a tangential stiffness applies its Coulomb force: it slides.
-      const bool sliding = r.tangential_stiffness == 0 && !r.has_tangential_tangent();
+      const bool sliding = r.tangential_stiffness == 0 && !tangent;
       if (!sliding) {
         e.spring += power;
         continue;

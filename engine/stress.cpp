@@ -44,7 +44,7 @@ StressBreakdown compute_stress(const Assembler& assembler, const Eigen::VectorXd
   for (std::size_t p = 0; p < assembler.pair_count(); ++p) {
     const PairGeometry& g = assembler.geometry(p);
     for (std::size_t c = 0; c < components.size(); ++c) {
-      if (!assembler.response(c, p).active()) continue;
+      if (!assembler.active(c, p)) continue;
       const Vec3 f_i = assembler.end_of_step_force(c, p, velocity).head<3>();
       const bool hydro = components[c]->group() == StressGroup::hydrodynamic;
       const Vec3 r_ij = hydro ? Vec3(-(g.ai + g.aj) * g.n) : Vec3(-g.d);
@@ -52,7 +52,7 @@ StressBreakdown compute_stress(const Assembler& assembler, const Eigen::VectorXd
     }
     for (std::size_t k = 0; k < contact_components.size(); ++k) {
       const std::size_t c = contact_components[k];
-      if (!assembler.response(c, p).active()) continue;
+      if (!assembler.active(c, p)) continue;
       using Part = Assembler::ForcePart;
       add(out.details[2 * k].second, -g.d, assembler.end_of_step_force(c, p, velocity, Part::normal).head<3>());
       add(out.details[2 * k + 1].second, -g.d, assembler.end_of_step_force(c, p, velocity, Part::tangential).head<3>());

@@ -56,19 +56,16 @@ struct PairResponse {
   // A sliding contact's dF_t/dF_n (μ along the slip): with it the Coulomb force is μ times the end-of-step
   // normal force, F_t - dt k'_n (b·V) μŝ, a non-symmetric coupling the assembler keeps outside the SPD matrix.
   Vec3 tangential_per_normal{0, 0, 0};
-  // The consistent step's tangent dF_t/dξ_t of the return mapping (symmetric PSD, in the tangent plane at x^n),
-  // treated implicitly like tangential_stiffness: the force on i is F_t + T dt S (V + V_aff), T this tangent
-  // (docs/model.md §5.12). Zero otherwise.
-  Mat3 tangential_tangent = Mat3::Zero();
   // -dF/dh of a law that stays explicit because it is negative (van der Waals softens on approach, docs/model.md
   // §5.2). Only the consistent step's full Newton matrix uses it, outside the SPD matrix (docs/model.md §5.12).
   double explicit_stiffness = 0;
   bool has_resistance = false;
   LubricationScalars resistance;
-  bool has_tangential_tangent() const { return tangential_tangent.squaredNorm() != 0; }
+  // The assembler's consistent step can add a friction tangent (Assembler::tangential_tangent), which makes a
+  // pair active too (Assembler::active).
   bool active() const {
     return has_resistance || normal_force != 0 || normal_stiffness != 0 || tangential_stiffness != 0 ||
-           tangential_force.squaredNorm() != 0 || has_tangential_tangent();
+           tangential_force.squaredNorm() != 0;
   }
 };
 
