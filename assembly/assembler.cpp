@@ -270,11 +270,18 @@ void Assembler::build_system(const std::vector<double>& radii, const Eigen::Vect
   } else if (coupling_.size() > 0) {
     coupling_ = CouplingMatrix();
   }
-  rhs_ = rhs_at(params_.shear_rate, external);
+  fill_rhs(params_.shear_rate, external, rhs_);  // in place: a new 6N vector every assembly is not needed
 }
 
 Eigen::VectorXd Assembler::rhs_at(double shear_rate, const Eigen::VectorXd* external) const {
-  Eigen::VectorXd rhs = external ? *external : Eigen::VectorXd::Zero(rhs_.size());
+  Eigen::VectorXd rhs;
+  fill_rhs(shear_rate, external, rhs);
+  return rhs;
+}
+
+void Assembler::fill_rhs(double shear_rate, const Eigen::VectorXd* external, Eigen::VectorXd& rhs) const {
+  if (external) rhs = *external;
+  else rhs.setZero(rhs_.size());
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
     const PairGeometry& g = geometry_[p];
     const Vector12 v_aff = affine_velocity(g.d, shear_rate);
@@ -306,7 +313,6 @@ Eigen::VectorXd Assembler::rhs_at(double shear_rate, const Eigen::VectorXd* exte
     rhs.segment<6>(6 * g.i) += force.head<6>();
     rhs.segment<6>(6 * g.j) += force.tail<6>();
   }
-  return rhs;
 }
 
 Vector12 Assembler::end_of_step_force(std::size_t c, std::size_t p, const Eigen::VectorXd& velocity,

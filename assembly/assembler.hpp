@@ -158,6 +158,7 @@ class Assembler {
 
  private:
   void build_system(const std::vector<double>& radii, const Eigen::VectorXd* external);
+  void fill_rhs(double shear_rate, const Eigen::VectorXd* external, Eigen::VectorXd& rhs) const;  // rhs_at into rhs
   // Pair p where the pair velocity v (affine part included) puts it at the end of the step (relinearise).
   PairGeometry ahead(std::size_t p, const Vector12& v, bool exact_geometry) const;
   // Component c's law at that position, with a copy of the pair's history.

@@ -423,7 +423,8 @@ double Simulation::velocity_correlation() const {
 }
 
 void Simulation::move(double dt) {
-  std::vector<Vec3> nonaffine(x_.size());
+  std::vector<Vec3>& nonaffine = step_displacement_;
+  nonaffine.resize(x_.size());
   for (std::size_t i = 0; i < x_.size(); ++i) {
     nonaffine[i] = dt * velocity_.segment<3>(6 * i);
     x_[i] += nonaffine[i] + Vec3(shear_rate_ * x_[i].y() * dt, 0, 0);

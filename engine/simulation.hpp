@@ -183,6 +183,7 @@ class Simulation {
   Eigen::VectorXd external_;
   StressBreakdown stress_;
   PhaseSeconds seconds_;
+  std::vector<Vec3> step_displacement_;  // move()'s non-affine displacements, kept so a step allocates nothing
 };
 
 }  // namespace stribeck

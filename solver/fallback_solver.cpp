@@ -19,7 +19,7 @@ std::string FallbackSolver::describe() const {
 
 SolveStats FallbackSolver::attempt(const SymmetricCsc& A, const double* b, double* x, bool again) {
   if (!direct_only_) {
-    const std::vector<double> start(x, x + A.n);
+    start_.assign(x, x + A.n);
     try {
       SolveStats s = again && !last_direct_ ? iterative_->solve_again(A, b, x) : iterative_->solve(A, b, x);
       if (std::isfinite(s.relative_residual) && s.relative_residual <= limits_.residual_limit) {
@@ -40,7 +40,7 @@ SolveStats FallbackSolver::attempt(const SymmetricCsc& A, const double* b, doubl
     } catch (const std::runtime_error&) {
       // CG did not converge (the PETSc backend throws with its reason): the direct solver takes the system.
     }
-    std::copy(start.begin(), start.end(), x);
+    std::copy(start_.begin(), start_.end(), x);
     ++total_fallbacks_;
     if (++fallbacks_ >= limits_.switch_after) {
       direct_only_ = true;

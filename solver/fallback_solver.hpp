@@ -9,6 +9,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "solver/linear_solver.hpp"
 
@@ -43,6 +44,7 @@ class FallbackSolver final : public LinearSolver {
   // start_afresh) repeats the uninterrupted one; the total is for the report.
   int fallbacks_ = 0, total_fallbacks_ = 0;
   bool last_direct_ = false;  // which solver holds the last system's matrix (for solve_again)
+  std::vector<double> start_;  // the starting guess, for the direct solver where the iterative one fails
 };
 
 }  // namespace stribeck
