@@ -1,15 +1,18 @@
 // Cost per step and memory against N (docs/scaling.md). For each N the scene (by default the paper's φ = 0.57
 // log-decay scene at γ̂ = 10, the default scheme and solver) is given a cubic box holding about N particles and
-// generated afresh; W untimed steps, then K steps timed by the engine's phase clock, with the run loop's per-step
-// observables; then one sample, one position snapshot and one checkpoint written as a run writes them. Each N
-// runs in a child process of its own, so that its peak memory is its own (a single N runs in this process). Prints a row per N and appends it to a
-// CSV for tools/plot_scaling.py. Nothing here is asserted: speed is not a test.
+// generated afresh; W untimed steps (the first builds the neighbour list and the matrix: a rebuild, reported on
+// its own), then K steps timed by the engine's phase clock, with the run loop's per-step observables; then one
+// sample, one position snapshot and one checkpoint written as a run writes them. Each N runs in a child process
+// of its own, so that its peak memory is its own (a single N runs in this process, for heaptrack and perf).
+// Prints a row per N and appends it to a CSV for tools/plot_scaling.py. Nothing here is asserted: speed is not
+// a test.
 //   build/stribeck_bench_scaling N [N ...] [--scene FILE] [--set section.key=value ...] [--warmup W]
 //                                [--steps K] [--out CSV] [--dir DIR]
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -75,6 +78,7 @@ double box_for(const Scene& scene, long n) {
 struct Row {
   long n = 0, pairs = 0, steps = 0, rebuilds = 0;
   double box = 0, generate_s = 0, setup_s = 0;
+  double first_list_ms = 0, first_matrix_ms = 0;  // the first step's neighbour list and PETSc matrix: a rebuild
   PhaseSeconds per_step;
   double observables = 0, wall = 0, strain_per_step = 0, iterations = 0;
   double sample_ms = 0, snapshot_ms = 0, checkpoint_ms = 0, checkpoint_mib = 0;
@@ -102,6 +106,10 @@ Row measure(const Options& o, long target) {
   ObservableRecorder rec(contact_section(scene) ? contact_section(scene)->asperity_height : 0.01);
   row.setup_s = seconds_since(t0);
   for (int k = 0; k < o.warmup; ++k) rec.add_step(sim, sim.step());
+  // The list is built (and the matrix created) once, in the first step; a run rebuilds about every 100 to 300
+  // steps, so the rebuild's cost is reported on its own rather than averaged over the few steps timed here.
+  row.first_list_ms = 1e3 * sim.seconds().neighbour;
+  row.first_matrix_ms = 1e3 * sim.seconds().analysis;
 
   const PhaseSeconds before = sim.seconds();
   const long builds0 = sim.neighbours().builds();
@@ -158,7 +166,7 @@ Row measure(const Options& o, long target) {
 const char* kHeader =
     "N,box,pairs,steps,rebuilds,neighbour_ms,assembly_ms,analysis_ms,factorization_ms,solve_ms,other_ms,"
     "observables_ms,total_ms,wall_ms,cg_iterations,strain_per_step,generate_s,setup_s,sample_ms,snapshot_ms,"
-    "checkpoint_ms,checkpoint_mib,generated_peak_mib,peak_mib,bytes_per_particle";
+    "checkpoint_ms,checkpoint_mib,generated_peak_mib,peak_mib,bytes_per_particle,rebuild_list_ms,rebuild_matrix_ms";
 
 void write_row(const Options& o, const Row& r) {
   const double ms = 1e3;
@@ -168,11 +176,11 @@ void write_row(const Options& o, const Row& r) {
   char line[1024];
   std::snprintf(line, sizeof line,
                 "%ld,%.4f,%ld,%ld,%ld,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.1f,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,"
-                "%.1f,%.1f,%.0f",
+                "%.1f,%.1f,%.0f,%.4g,%.4g",
                 r.n, r.box, r.pairs, r.steps, r.rebuilds, ms * s.neighbour, ms * s.assembly, ms * s.analysis,
                 ms * s.factorization, ms * s.solve, ms * s.other, ms * r.observables, ms * total, ms * r.wall,
                 r.iterations, r.strain_per_step, r.generate_s, r.setup_s, r.sample_ms, r.snapshot_ms, r.checkpoint_ms,
-                r.checkpoint_mib, r.memory_generated, r.memory_peak, bytes);
+                r.checkpoint_mib, r.memory_generated, r.memory_peak, bytes, r.first_list_ms, r.first_matrix_ms);
   const bool fresh = !std::filesystem::exists(o.out) || std::filesystem::file_size(o.out) == 0;
   std::ofstream csv(o.out, std::ios::app);
   if (fresh) csv << kHeader << "\n";
@@ -213,7 +221,7 @@ int main(int argc, char** argv) {
     };
     if (a == "--scene") o.scene = value();
     else if (a == "--set") o.overrides.push_back(value());
-    else if (a == "--warmup") o.warmup = std::stoi(value());
+    else if (a == "--warmup") o.warmup = std::max(1, std::stoi(value()));  // the first step builds the list
     else if (a == "--steps") o.steps = std::stoi(value());
     else if (a == "--out") o.out = value();
     else if (a == "--dir") o.dir = value();
@@ -225,7 +233,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::printf("%s\n", kHeader);
-  if (o.sizes.size() == 1) return run_one(o, o.sizes[0], argv[0]);  // in this process: for heaptrack and perf
+  if (o.sizes.size() == 1) return run_one(o, o.sizes[0], argv[0]);
   int failures = 0;
   for (long n : o.sizes) {
     std::fflush(stdout);
