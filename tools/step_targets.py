@@ -92,12 +92,12 @@ def evaluate(sweeps, name, ref_name, args):
     overlap = max(s.summary["worst_overlap"]["value"] for s, _ in pairs)
     row["overlap_ratio"] = overlap / ref_overlap if ref_overlap > 0 else (1.0 if overlap == 0 else math.inf)
     tolerance = max(args.accuracy, row["combined"]) if not math.isnan(row["combined"]) else args.accuracy
-    meets = {
-        "accuracy": abs(row["eta"]) <= tolerance,
-        "contacts": abs(row["dZ"]) <= args.contacts,
-        "sliding": abs(row["dslide"]) <= args.sliding,
-        "speed": row["speedup"] >= args.speedup,
-    }
+    meets = {"accuracy": abs(row["eta"]) <= tolerance}
+    if args.contacts > 0:
+        meets["contacts"] = abs(row["dZ"]) <= args.contacts
+    if args.sliding > 0:
+        meets["sliding"] = abs(row["dslide"]) <= args.sliding
+    meets["speed"] = row["speedup"] >= args.speedup
     if args.newton is not None:
         meets["newton"] = row["newton"] <= args.newton
     if args.overlap is not None:
@@ -116,8 +116,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("out", help="the regime's directory, as tools/step_targets.sh wrote it")
     parser.add_argument("--accuracy", type=float, default=0.03, help="|Δη_r| target, relative (0.03)")
-    parser.add_argument("--contacts", type=float, default=0.1, help="|ΔZ| target per particle (0.1)")
-    parser.add_argument("--sliding", type=float, default=0.03, help="|Δ sliding fraction| target (0.03)")
+    parser.add_argument("--contacts", type=float, default=0.1, help="|ΔZ| target per particle (0.1; 0: none)")
+    parser.add_argument("--sliding", type=float, default=0.03, help="|Δ sliding fraction| target (0.03; 0: none)")
     parser.add_argument("--speedup", type=float, default=10.0, help="least speed-up over the reference (10)")
     parser.add_argument("--newton", type=float, help="most Newton iterations per step")
     parser.add_argument("--overlap", type=float, help="most worst overlap over the reference's worst")
