@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_support.hpp"
 #include "engine/simulation.hpp"
 
 using namespace stribeck;
@@ -65,12 +66,7 @@ Row measure(int n, int steps, const Knobs& knobs) {
   row.factorizations = factorizations;
   row.rebuilds = sim.neighbours().builds() - builds0;
   const PhaseSeconds& s = sim.seconds();
-  row.seconds.neighbour = (s.neighbour - before.neighbour) / steps;
-  row.seconds.assembly = (s.assembly - before.assembly) / steps;
-  row.seconds.analysis = (s.analysis - before.analysis) / steps;
-  row.seconds.factorization = (s.factorization - before.factorization) / steps;
-  row.seconds.solve = (s.solve - before.solve) / steps;
-  row.seconds.other = (s.other - before.other) / steps;
+  row.seconds = bench::per_step(s, before, steps);
   row.wall_per_step = wall / steps;
   row.strain_per_step = (sim.strain() - strain0) / steps;
   row.memory = peak_memory_mib();

@@ -26,6 +26,7 @@
 
 #include "engine/observables.hpp"
 #include "engine/phase_clock.hpp"
+#include "bench/bench_support.hpp"
 #include "engine/simulation.hpp"
 #include "io/h5md_writer.hpp"
 #include "io/scene_reader.hpp"
@@ -38,15 +39,6 @@
 using namespace stribeck;
 
 namespace {
-
-// As in app/main.cpp: OpenMP and OpenBLAS read their thread limits when they load, so set them and re-execute.
-void pin_one_thread(char** argv) {
-  const char* have = std::getenv("STRIBECK_THREADS");
-  if (have && std::strcmp(have, "1") == 0) return;
-  for (const char* var : {"OMP_NUM_THREADS", "OMP_THREAD_LIMIT", "OPENBLAS_NUM_THREADS", "STRIBECK_THREADS"})
-    setenv(var, "1", 1);
-  execv("/proc/self/exe", argv);
-}
 
 double peak_memory_mib() {
   rusage u{};
@@ -128,12 +120,7 @@ Row measure(const Options& o, long target) {
   const PhaseSeconds& s = sim.seconds();
   const double k = o.steps;
   row.steps = o.steps;
-  row.per_step.neighbour = (s.neighbour - before.neighbour) / k;
-  row.per_step.assembly = (s.assembly - before.assembly) / k;
-  row.per_step.analysis = (s.analysis - before.analysis) / k;
-  row.per_step.factorization = (s.factorization - before.factorization) / k;
-  row.per_step.solve = (s.solve - before.solve) / k;
-  row.per_step.other = (s.other - before.other) / k;
+  row.per_step = bench::per_step(s, before, k);
   row.observables = observables / k;
   row.wall = wall / k;
   row.iterations = iterations / k;
@@ -211,7 +198,7 @@ int run_one(const Options& o, long n, char* program) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pin_one_thread(argv);
+  bench::pin_one_thread(argv);
   Options o;
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];

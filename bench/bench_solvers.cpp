@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_support.hpp"
 #include "run/initial_configuration.hpp"
 #include "engine/simulation.hpp"
 #include "io/scene_reader.hpp"
@@ -36,16 +37,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-// Same reason as in app/main.cpp: OpenMP reads its thread limits when it loads, and CHOLMOD otherwise starts
-// extra threads, which on a shared 2-core machine makes the direct timings noise. Returns only when pinned.
-void pin_one_thread(char** argv) {
-  const char* have = std::getenv("STRIBECK_THREADS");
-  if (have && std::strcmp(have, "1") == 0) return;
-  for (const char* var : {"OMP_NUM_THREADS", "OMP_THREAD_LIMIT", "OPENBLAS_NUM_THREADS", "STRIBECK_THREADS"})
-    setenv(var, "1", 1);
-  execv("/proc/self/exe", argv);
-}
 
 struct Options {
   std::string scene = "cases/paper/phi057_log_decay.toml";
@@ -376,7 +367,7 @@ void summarise(const std::vector<Result>& results, int particles) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pin_one_thread(argv);
+  bench::pin_one_thread(argv);
   Options o;
   std::vector<char*> petsc_args{argv[0]};
   for (int k = 1; k < argc; ++k) {
