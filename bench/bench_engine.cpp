@@ -15,14 +15,9 @@
 #include "engine/simulation.hpp"
 
 using namespace stribeck;
+using bench::peak_memory_mib;
 
 namespace {
-
-double peak_memory_mib() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024.0;
-}
 
 struct Row {
   int n = 0;

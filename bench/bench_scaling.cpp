@@ -37,14 +37,9 @@
 #endif
 
 using namespace stribeck;
+using bench::peak_memory_mib;
 
 namespace {
-
-double peak_memory_mib() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024.0;
-}
 
 struct Options {
   std::string scene = "cases/paper/phi057_log_decay.toml";

@@ -1,6 +1,7 @@
 // What the benchmarks share: one thread for every library, and the engine's phase times per step.
 #pragma once
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -19,6 +20,13 @@ inline void pin_one_thread(char** argv) {
   for (const char* var : {"OMP_NUM_THREADS", "OMP_THREAD_LIMIT", "OPENBLAS_NUM_THREADS", "STRIBECK_THREADS"})
     setenv(var, "1", 1);
   execv("/proc/self/exe", argv);
+}
+
+// The process's peak resident memory so far, in MiB.
+inline double peak_memory_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;
 }
 
 // The phase times spent between `before` and `now`, per step over `steps` steps.
