@@ -12,6 +12,7 @@
 #include "engine/explicit_limit.hpp"
 #include "solver/flexible_gmres.hpp"
 #include "solver/line_search.hpp"
+#include "solver/refinement.hpp"
 
 namespace stribeck {
 
@@ -152,13 +153,7 @@ void Simulation::solve_stress_controlled(StepReport& report) {
   const Eigen::VectorXd b1 = assembler_->rhs_at(1.0, external) - b0;
   Eigen::VectorXd v0 = velocity_, v1 = Eigen::VectorXd::Zero(velocity_.size());
   report.solve = solve_system(b0, v0, false);
-  const SolveStats second = solve_system(b1, v1, true);
-  report.solve.seconds_solve += second.seconds_solve;
-  report.solve.seconds_factorization += second.seconds_factorization;
-  report.solve.factorized = report.solve.factorized || second.factorized;
-  report.solve.iterations += second.iterations;
-  report.solve.outer_iterations += second.outer_iterations;
-  report.solve.converged = report.solve.converged && second.converged;
+  add_solve_cost(report.solve, solve_system(b1, v1, true));
   assembler_->set_shear_rate(0.0);
   const double sigma0 = compute_stress(*assembler_, v0, box_.volume(), 0.0).total()(0, 1);
   assembler_->set_shear_rate(1.0);
@@ -168,7 +163,13 @@ void Simulation::solve_stress_controlled(StepReport& report) {
   assembler_->set_shear_rate(shear_rate_);
   velocity_ = v0 + shear_rate_ * v1;
   const Eigen::VectorXd b = b0 + shear_rate_ * b1;
-  report.solve.relative_residual = system_residual(b, velocity_);
+  // Each solve met its tolerance against its own right-hand side; where b0 and γ̇ b1 nearly cancel their sum
+  // can miss it against b (docs/model.md §5.10), and then the combined system is solved once more.
+  const SolveStats refined = refine_solution([&] { return solve_system(b, velocity_, true); },
+                                             [&] { return system_residual(b, velocity_); },
+                                             scene_.solver.residual_limit);
+  add_solve_cost(report.solve, refined);
+  report.solve.relative_residual = refined.relative_residual;
 }
 
 // The exact geometry is damped: when an iteration changed the velocity more than the one before, the next

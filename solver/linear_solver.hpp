@@ -21,6 +21,18 @@ struct SolveStats {
   double seconds_solve = 0;
 };
 
+// Adds the cost of a further solve of the same step to `total` (its residual is the caller's to set).
+inline void add_solve_cost(SolveStats& total, const SolveStats& more) {
+  total.analyzed = total.analyzed || more.analyzed;
+  total.factorized = total.factorized || more.factorized;
+  total.iterations += more.iterations;
+  total.outer_iterations += more.outer_iterations;
+  total.converged = total.converged && more.converged;
+  total.seconds_analysis += more.seconds_analysis;
+  total.seconds_factorization += more.seconds_factorization;
+  total.seconds_solve += more.seconds_solve;
+}
+
 class LinearSolver {
  public:
   virtual ~LinearSolver() = default;

@@ -17,6 +17,7 @@
 #include "solver/cholmod_solver.hpp"
 #include "solver/petsc_session.hpp"
 #include "solver/petsc_solver.hpp"
+#include "solver/refinement.hpp"
 #include "both_backends.hpp"
 #include "test_support.hpp"
 
@@ -196,6 +197,43 @@ TEST_CASE("unknown PETSc names and bad options fail when the solver is made, nam
   o.ksp = "nosuchksp";
   CHECK_THROWS_WITH(PetscSolver(o), Contains("solver.ksp = \"nosuchksp\"") && Contains("unknown PETSc KSP type"));
   CHECK_THROWS_WITH(PetscSolver(petsc("icc", 1e-8, "-pc_type badpc")), Contains("badpc"));
+}
+
+// Stress control's velocity V0 + γ̇ V1 (docs/model.md §5.10): two CG solves, each at rtol against its own
+// right-hand side, combined where b0 + γ̇ b1 nearly cancels. The combination misses rtol against the sum by
+// about the cancellation factor; refinement brings it back within rtol in one or two rounds.
+TEST_CASE("refinement restores the residual of a cancelling combination of solves", "[petsc][stress-control]") {
+  ensure_petsc();
+  testing::AssembledSystem s(0.55, 200, 2.0, 1e-2);
+  const SymmetricCsc& A = s.assembler->matrix();
+  const double rtol = 1e-8, rate = 2.0;
+  const Eigen::VectorXd b1 = s.assembler->rhs();
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal;
+  Eigen::VectorXd noise(A.n);
+  for (int k = 0; k < A.n; ++k) noise[k] = normal(rng);
+  // |b| is 10⁻³ of |b0| + γ̇ |b1|.
+  const Eigen::VectorXd b0 = -rate * b1 + 1e-3 * rate * b1.norm() / noise.norm() * noise;
+  const Eigen::VectorXd b = b0 + rate * b1;
+  PetscSolver solver(petsc("pbjacobi", rtol));
+  Eigen::VectorXd v0 = Eigen::VectorXd::Zero(A.n), v1 = Eigen::VectorXd::Zero(A.n);
+  REQUIRE(solver.solve(A, b0.data(), v0.data()).relative_residual <= rtol);
+  REQUIRE(solver.solve_again(A, b1.data(), v1.data()).relative_residual <= rtol);
+  Eigen::VectorXd v = v0 + rate * v1;
+  const auto residual = [&] { return relative_residual(A, b.data(), v.data()); };
+  const double combined = residual();
+  INFO("combined residual " << combined);
+  CHECK(combined > rtol);  // the failure refinement exists for (measured: 7·10⁻⁸)
+  const SolveStats refined =
+      refine_solution([&] { return solver.solve_again(A, b.data(), v.data()); }, residual, rtol);
+  CHECK(refined.relative_residual <= rtol);
+  CHECK(refined.relative_residual == Approx(residual()));
+  CHECK(refined.iterations > 0);
+  // Already within the limit: nothing is solved and nothing changes.
+  const Eigen::VectorXd before = v;
+  const SolveStats none = refine_solution([&] { return solver.solve_again(A, b.data(), v.data()); }, residual, rtol);
+  CHECK(none.iterations == 0);
+  CHECK(v == before);
 }
 
 #endif  // STRIBECK_HAVE_PETSC
