@@ -11,14 +11,18 @@ std::vector<double> HistogramSpec::centres() const {
 }
 
 namespace {
-void add_sample(std::vector<double>& counts, const HistogramSpec& spec, double x) {
+bool add_sample(std::vector<double>& counts, const HistogramSpec& spec, double x) {
   const double u = (x - spec.lo) / spec.width();
-  if (u < 0 || !(u < spec.bins)) return;
+  if (u < 0 || !(u < spec.bins)) return false;
   counts[static_cast<int>(u)] += 1.0;
+  return true;
 }
-void to_density(std::vector<double>& counts, const HistogramSpec& spec) {
-  double total = 0;
-  for (double c : counts) total += c;
+// `total`: the samples the density is over (by default those in the histogram's own range).
+void to_density(std::vector<double>& counts, const HistogramSpec& spec, double total = -1) {
+  if (total < 0) {
+    total = 0;
+    for (double c : counts) total += c;
+  }
   if (total == 0) return;
   for (double& c : counts) c /= total * spec.width();
 }
@@ -27,10 +31,16 @@ void to_density(std::vector<double>& counts, const HistogramSpec& spec) {
 Microstructure measure_microstructure(const Assembler& assembler, double asperity_height, int particles) {
   Microstructure m;
   m.gap_pdf.assign(kGapHistogram.bins, 0.0);
+  m.gap_contact_pdf.assign(kGapContactHistogram.bins, 0.0);
+  double gaps = 0;
   m.mu_pdf.assign(kMuHistogram.bins, 0.0);
   long sliding = 0;
   for (std::size_t p = 0; p < assembler.pair_count(); ++p) {
-    add_sample(m.gap_pdf, kGapHistogram, assembler.geometry(p).h / asperity_height);
+    const double lambda = assembler.geometry(p).h / asperity_height;
+    if (add_sample(m.gap_pdf, kGapHistogram, lambda)) {
+      gaps += 1;
+      add_sample(m.gap_contact_pdf, kGapContactHistogram, lambda);
+    }
     const PairStatus s = assembler.status(p);
     if (!s.in_contact) continue;
     ++m.contacts;
@@ -38,6 +48,7 @@ Microstructure measure_microstructure(const Assembler& assembler, double asperit
     add_sample(m.mu_pdf, kMuHistogram, std::min(s.mu, kMuHistogram.hi * (1 - 1e-12)));
   }
   to_density(m.gap_pdf, kGapHistogram);
+  to_density(m.gap_contact_pdf, kGapContactHistogram, gaps);
   to_density(m.mu_pdf, kMuHistogram);
   m.contact_number = particles > 0 ? 2.0 * m.contacts / particles : 0;
   m.sliding_fraction = m.contacts > 0 ? double(sliding) / m.contacts : 0;

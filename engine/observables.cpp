@@ -45,6 +45,7 @@ void ObservableRecorder::add_step(const Simulation& sim, const StepReport& repor
   accumulate("microstructure/contact_number", m.contact_number, w);
   accumulate("microstructure/sliding_fraction", m.sliding_fraction, w);
   accumulate("microstructure/gap_pdf", m.gap_pdf, w);
+  accumulate("microstructure/gap_pdf_contact", m.gap_contact_pdf, w);
   if (m.contacts > 0) accumulate("microstructure/mu_pdf", m.mu_pdf, w);
   const Mat3 particle = total - s.solvent;
   accumulate("N1", total(0, 0) - total(1, 1), w);

@@ -169,6 +169,7 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
     schedule.snapshots = static_cast<std::int64_t>(frames.size());
     out->write_attribute("/parameters", "solver", sim.solver_description());
     out->append_observable("histogram_bins/gap_lambda_c", 0, 0, 0, kGapHistogram.centres());
+    out->append_observable("histogram_bins/gap_lambda_c_contact", 0, 0, 0, kGapContactHistogram.centres());
     out->append_observable("histogram_bins/mu", 0, 0, 0, kMuHistogram.centres());
     wall_before = restore_walls(previous, rec.sample_strains().size(), walls);
     replay_samples(*out, rec, walls);

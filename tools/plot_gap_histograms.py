@@ -5,7 +5,9 @@
 
 Each results.h5 holds /observables/microstructure/gap_pdf, one probability density per sample interval, on the
 bins of /observables/histogram_bins/gap_lambda_c. The curve is their average over the intervals that lie at
-strain >= flow.steady_from, weighted by each interval's strain, as summary.json's steady histograms are.
+strain >= flow.steady_from, weighted by each interval's strain, as summary.json's steady histograms are. Where
+every file also holds gap_pdf_contact (the same density in bins of 0.005 on λ_c in [0.8, 1.2), around the
+asperity deformation δ_c), a second panel shows it, with λ_c = 1 - δ_c/h_r marked.
 """
 import argparse
 import os
@@ -20,15 +22,20 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
-def steady_pdf(path):
+def has_contact_window(path):
+    with h5py.File(path, "r") as f:
+        return "/observables/microstructure/gap_pdf_contact" in f
+
+
+def steady_pdf(path, name="gap_pdf", bins_name="gap_lambda_c"):
     with h5py.File(path, "r") as f:
         text = f["/parameters/scene"][()]
         scene = tomllib.loads(text.decode() if isinstance(text, bytes) else text)
-        if "/observables/microstructure/gap_pdf" not in f:
-            sys.exit(f"{path}: no /observables/microstructure/gap_pdf")
-        bins = f["/observables/histogram_bins/gap_lambda_c/value"][0]
-        pdf = f["/observables/microstructure/gap_pdf/value"][()]
-        strain = f["/observables/microstructure/gap_pdf/strain"][()]
+        if f"/observables/microstructure/{name}" not in f:
+            sys.exit(f"{path}: no /observables/microstructure/{name}")
+        bins = f[f"/observables/histogram_bins/{bins_name}/value"][0]
+        pdf = f[f"/observables/microstructure/{name}/value"][()]
+        strain = f[f"/observables/microstructure/{name}/strain"][()]
     steady_from = scene.get("flow", {}).get("steady_from", 0.0)
     start = np.concatenate(([0.0], strain[:-1]))  # each sample averages the interval since the previous one
     weight = np.where(start >= steady_from - 1e-12, strain - start, 0.0)
@@ -53,16 +60,29 @@ def main():
         parser.error("give at least one results file and the PNG to write")
     *inputs, png = args.files
 
-    fig, ax = plt.subplots(figsize=(7.2, 4.2))
+    window = all(has_contact_window(path) for path in inputs)
+    fig, axes = plt.subplots(1, 2 if window else 1, figsize=(12.0 if window else 7.2, 4.2), squeeze=False)
+    full, zoom = axes[0][0], axes[0][1] if window else None
     for path in inputs:
         bins, pdf, scene = steady_pdf(path)
-        ax.plot(bins, pdf, drawstyle="steps-mid", linewidth=1.2, label=label_of(path, scene))
-    ax.set_xlabel(r"$\lambda_c = h / h_r$")
-    ax.set_ylabel(r"$P(\lambda_c)$")
-    if args.log:
-        ax.set_yscale("log")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8, frameon=False)
+        line, = full.plot(bins, pdf, drawstyle="steps-mid", linewidth=1.2, label=label_of(path, scene))
+        if zoom is not None:
+            fine_bins, fine, _ = steady_pdf(path, "gap_pdf_contact", "gap_lambda_c_contact")
+            zoom.plot(fine_bins, fine, drawstyle="steps-mid", linewidth=1.2, color=line.get_color())
+    for ax in filter(None, (full, zoom)):
+        ax.set_xlabel(r"$\lambda_c = h / h_r$")
+        ax.set_ylabel(r"$P(\lambda_c)$")
+        if args.log:
+            ax.set_yscale("log")
+        ax.grid(True, alpha=0.3)
+    if zoom is not None:
+        contact = scene.get("contact", {})
+        if "delta_c" in contact and "asperity_height" in contact:
+            edge = 1 - contact["delta_c"] / contact["asperity_height"]
+            zoom.axvline(edge, color="0.4", linestyle=":", linewidth=1)
+            zoom.text(edge, zoom.get_ylim()[1], r" $1 - \delta_c/h_r$", va="top", fontsize=8, color="0.3")
+        zoom.set_title("near first asperity contact", fontsize=9)
+    full.legend(fontsize=8, frameon=False)
     fig.savefig(png, dpi=150, bbox_inches="tight")
 
 
