@@ -3,7 +3,8 @@
 // against a CHOLMOD reference. Prints a table per size and writes a CSV for tools/plot_solver_comparison.py.
 //   build/stribeck_bench_solvers [--scene FILE] [--sizes scene,2000] [--warmup W] [--steps S] [--out CSV]
 //                                [--set section.key=value ...] [--budget SECONDS] [--max-it K]
-//                                [--only cholmod|petsc] [-- PETSc options]
+//                                [--only cholmod|petsc] [--pcs pbjacobi,gamg,...] [-- PETSc options]
+// gamg is run twice: with PETSc's default near-null space and with the particles' rigid-body motions ("rigid").
 // Nothing here is asserted: speed is not a test.
 #include <unistd.h>
 
@@ -48,12 +49,14 @@ struct Options {
   double budget = 20;  // seconds of timed solves per configuration and size
   int max_it = 5000;
   bool cholmod = true, petsc = true;
+  std::vector<std::string> pcs{"none", "jacobi", "pbjacobi", "icc", "bjacobi", "gamg", "hypre", "cholesky"};
 };
 
 struct System {
   SymmetricCsc A;
   std::vector<double> b;
   std::vector<double> reference;
+  std::vector<double> points;  // the particle centres the system was assembled at (x, y, z per particle)
 };
 
 struct Capture {
@@ -120,8 +123,9 @@ Capture capture(const Options& o, const std::string& size) {
   c.before.assign(sim.velocity().data(), sim.velocity().data() + sim.velocity().size());
   long last_version = std::numeric_limits<long>::min();
   for (int k = 0; k < o.steps; ++k) {
-    sim.step();
     System s;
+    for (const Vec3& x : sim.positions()) s.points.insert(s.points.end(), {x.x(), x.y(), x.z()});
+    sim.step();
     s.A = sim.assembler().matrix();
     s.b.assign(sim.assembler().rhs().data(), sim.assembler().rhs().data() + sim.assembler().rhs().size());
     if (s.A.pattern_version != last_version) ++c.patterns;
@@ -139,6 +143,7 @@ struct Variant {
   bool reuse_analysis = true;
   std::string pc;
   double rtol = 0;
+  bool rigid_modes = false;  // the rigid-body near-null space from the particle centres (for gamg)
 };
 
 struct Result {
@@ -218,11 +223,13 @@ Result run_petsc(const Variant& config, const Capture& c, double budget, int max
     // Untimed: builds the PETSc matrix and KSP for the first pattern, as the run did long before. Started
     // from the reference, so it costs one preconditioner setup and no iterations.
     std::vector<double> x = c.systems[0].reference;
+    if (config.rigid_modes) solver.set_block_points(c.systems[0].points);
     solver.solve(c.systems[0].A, c.systems[0].b.data(), x.data());
     x = c.before;  // warm start as in a run: each solve starts from the previous system's solution
     for (; k < c.systems.size(); ++k) {
       const System& s = c.systems[k];
       const auto t0 = Clock::now();
+      if (config.rigid_modes) solver.set_block_points(s.points);
       const SolveStats stats = solver.solve(s.A, s.b.data(), x.data());
       record(r, stats, seconds_since(t0), s, x);
       if (over_budget(r, budget, c.systems.size() - k - 1)) {
@@ -255,16 +262,21 @@ std::vector<Variant> configurations(const Options& o) {
         }
 #ifdef STRIBECK_HAVE_PETSC
   if (o.petsc)
-    for (const char* pc : {"none", "jacobi", "pbjacobi", "icc", "bjacobi", "gamg", "hypre", "cholesky"})
+    for (const std::string& pc : o.pcs)
       for (double rtol : {1e-4, 1e-6, 1e-8, 1e-10}) {
         Variant c;
         c.backend = "petsc";
         c.pc = pc;
         c.rtol = rtol;
         char buf[64];
-        std::snprintf(buf, sizeof buf, "cg+%s %.0e", pc, rtol);
+        std::snprintf(buf, sizeof buf, "cg+%s %.0e", pc.c_str(), rtol);
         c.label = buf;
         list.push_back(c);
+        if (pc == "gamg") {
+          c.rigid_modes = true;
+          c.label += " rigid";
+          list.push_back(c);
+        }
       }
 #endif
   return list;
@@ -393,11 +405,12 @@ int main(int argc, char** argv) {
       const std::string which = value();
       o.cholmod = which == "cholmod";
       o.petsc = which == "petsc";
-    } else if (a == "--sizes") {
-      o.sizes.clear();
+    } else if (a == "--sizes" || a == "--pcs") {
+      std::vector<std::string>& into = a == "--sizes" ? o.sizes : o.pcs;
+      into.clear();
       std::stringstream list(value());
       for (std::string item; std::getline(list, item, ',');)
-        if (!item.empty()) o.sizes.push_back(item);
+        if (!item.empty()) into.push_back(item);
     } else {
       std::fprintf(stderr, "stribeck_bench_solvers: unknown argument %s (see the top of bench/bench_solvers.cpp)\n",
                    a.c_str());

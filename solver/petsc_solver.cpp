@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "solver/petsc_session.hpp"
+#include "solver/rigid_body_modes.hpp"
 
 namespace stribeck {
 
@@ -110,6 +111,7 @@ struct PetscSolver::Impl {
   bool direct = false;
   std::vector<PetscInt> diagonal_start, off_diagonal_start, diagonal_next, off_diagonal_next;
 
+  std::vector<double> block_points;  // set_block_points; rigid-body near-null space when not empty
   long matrix_builds = 0, pc_builds = 0;
   bool pc_current = false;  // a preconditioner exists for the current pattern
   int solves_on_pc = 0;     // solves since it was built
@@ -133,6 +135,7 @@ struct PetscSolver::Impl {
   void destroy_all();
   void insert_values(const SymmetricCsc& A);
   void keep_row_starts_only();  // after the layout check, for direct writes
+  void set_rigid_body_null_space();
   bool same_layout() const;
 };
 
@@ -453,6 +456,41 @@ PetscSolver::~PetscSolver() {
   }
 }
 
+// The six rigid-body motions of the particles at block_points, on our rows, orthonormalised (MatNullSpaceCreate
+// needs an orthonormal basis). Under periodic images a rotation is rigid only within a box length, which is all
+// an aggregate of GAMG spans.
+void PetscSolver::Impl::set_rigid_body_null_space() {
+  if (block_points.empty() || bs != 6) return;
+  if (block_points.size() != 3 * std::size_t(n / 6))
+    throw std::runtime_error("PETSc near-null space: " + std::to_string(block_points.size() / 3) + " points for " +
+                             std::to_string(n / 6) + " blocks");
+  const auto rigid = rigid_body_modes(block_points);
+  Vec modes[6];
+  for (int m = 0; m < 6; ++m) {
+    check(VecDuplicate(x, &modes[m]), "VecDuplicate");
+    PetscScalar* v = nullptr;
+    check(VecGetArray(modes[m], &v), "VecGetArray");
+    std::copy(rigid[m].begin() + row0, rigid[m].begin() + row1, v);
+    check(VecRestoreArray(modes[m], &v), "VecRestoreArray");
+  }
+  for (int m = 0; m < 6; ++m) {  // Gram–Schmidt, twice for round-off
+    for (int pass = 0; pass < 2; ++pass)
+      for (int k = 0; k < m; ++k) {
+        PetscScalar d = 0;
+        check(VecDot(modes[m], modes[k], &d), "VecDot");
+        check(VecAXPY(modes[m], -d, modes[k]), "VecAXPY");
+      }
+    check(VecNormalize(modes[m], nullptr), "VecNormalize");
+  }
+  MatNullSpace space = nullptr;
+  check(MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_FALSE, 6, modes, &space), "MatNullSpaceCreate");
+  check(MatSetNearNullSpace(matrix, space), "MatSetNearNullSpace");
+  MatNullSpaceDestroy(&space);
+  for (Vec& v : modes) VecDestroy(&v);
+}
+
+void PetscSolver::set_block_points(std::vector<double> xyz) { impl_->block_points = std::move(xyz); }
+
 std::string PetscSolver::describe() const { return impl_->description; }
 long PetscSolver::matrix_builds() const { return impl_->matrix_builds; }
 void PetscSolver::start_afresh() { impl_->pc_current = false; }
@@ -495,6 +533,7 @@ SolveStats PetscSolver::solve(const SymmetricCsc& A, const double* rhs, double* 
   const bool reuse = s.options.reuse_preconditioner > 0 && s.pc_current &&
                      s.solves_on_pc < s.options.reuse_preconditioner;
   check(KSPSetReusePreconditioner(s.ksp, reuse ? PETSC_TRUE : PETSC_FALSE), "KSPSetReusePreconditioner");
+  if (!reuse) s.set_rigid_body_null_space();
   check(KSPSetUp(s.ksp), "KSPSetUp");
   PC pc = nullptr;
   check(KSPGetPC(s.ksp, &pc), "KSPGetPC");

@@ -21,6 +21,7 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "solver/linear_solver.hpp"
 
@@ -52,6 +53,12 @@ class PetscSolver final : public LinearSolver {
   // Throws std::runtime_error, with PETSc's reason name, when the KSP does not converge.
   SolveStats solve(const SymmetricCsc& A, const double* b, double* x) override;
   void start_afresh() override;
+
+  // The point of each 6-unknown block (3 doubles per block: its particle's centre), from which the next solves
+  // give the matrix the six rigid-body motions as its near-null space (translations, and rotations
+  // v = e_k × x, ω = e_k). GAMG builds its coarse spaces from them instead of from constant vectors; other PCs
+  // ignore them. Empty: none. The caller keeps the points current.
+  void set_block_points(std::vector<double> xyz);
 
   long matrix_builds() const;       // pattern changes seen (the PETSc matrix was recreated)
   long preconditioner_builds() const;

@@ -18,6 +18,7 @@
 #include "solver/petsc_session.hpp"
 #include "solver/petsc_solver.hpp"
 #include "solver/refinement.hpp"
+#include "solver/rigid_body_modes.hpp"
 #include "both_backends.hpp"
 #include "test_support.hpp"
 
@@ -234,6 +235,44 @@ TEST_CASE("refinement restores the residual of a cancelling combination of solve
   const SolveStats none = refine_solution([&] { return solver.solve_again(A, b.data(), v.data()); }, residual, rtol);
   CHECK(none.iterations == 0);
   CHECK(v == before);
+}
+
+TEST_CASE("rigid-body modes move no two particles relative to each other, and GAMG solves with them", "[petsc]") {
+  ensure_petsc();
+  testing::AssembledSystem s(0.55, 200, 2.0, 1e-2);
+  std::vector<double> xyz;
+  for (const Vec3& x : s.config.positions) xyz.insert(xyz.end(), {x.x(), x.y(), x.z()});
+  const auto modes = rigid_body_modes(xyz);
+  // The velocity of the material point c of particle i is v_i + ω_i × (c - x_i): under a rigid motion the same
+  // for every particle, whatever c.
+  const Vec3 c(1.5, -2.0, 7.25);
+  for (const auto& m : modes) {
+    auto at = [&](std::size_t i) {
+      const Vec3 v(m[6 * i], m[6 * i + 1], m[6 * i + 2]), w(m[6 * i + 3], m[6 * i + 4], m[6 * i + 5]);
+      return Vec3(v + w.cross(c - s.config.positions[i]));
+    };
+    for (std::size_t i = 1; i < s.config.positions.size(); ++i) CHECK((at(i) - at(0)).norm() <= 1e-12);
+  }
+  // The six are independent: their Gram matrix is non-singular.
+  Eigen::Matrix<double, 6, 6> gram;
+  for (int a = 0; a < 6; ++a)
+    for (int b = 0; b < 6; ++b)
+      gram(a, b) = Eigen::Map<const Eigen::VectorXd>(modes[a].data(), modes[a].size())
+                       .dot(Eigen::Map<const Eigen::VectorXd>(modes[b].data(), modes[b].size()));
+  CHECK(gram.determinant() > 1e-6 * gram.diagonal().prod());
+
+  const SymmetricCsc& A = s.assembler->matrix();
+  const Eigen::VectorXd b = s.assembler->rhs();
+  const Eigen::VectorXd reference = cholmod_solution(A, b);
+  PetscSolver solver(petsc("gamg", 1e-10));
+  solver.set_block_points(xyz);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(A.n);
+  CHECK(solver.solve(A, b.data(), x.data()).relative_residual <= 1e-10);
+  CHECK((x - reference).norm() <= 1e-6 * reference.norm());
+  xyz.resize(3 * 199);
+  solver.set_block_points(xyz);
+  x.setZero();
+  CHECK_THROWS_WITH(solver.solve(A, b.data(), x.data()), Contains("199 points for 200 blocks"));
 }
 
 #endif  // STRIBECK_HAVE_PETSC
