@@ -2,7 +2,7 @@
 // translations (v = e_k, ω = 0) and rotations about the origin (v = e_k × x, ω = e_k). Under them no two
 // points move relative to each other at any material point, so they span the null space of any operator that
 // only resists relative motion (contact springs, lubrication), the near-null space an aggregation multigrid
-// preconditioner wants (docs/performance.md §3.3).
+// preconditioner wants (docs/performance.md §3.2).
 #pragma once
 
 #include <array>
