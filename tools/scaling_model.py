@@ -145,22 +145,18 @@ def main():
     print(f"model: {'replicated assembly (present MPI mode)' if args.replicated else 'distributed assembly'}; "
           f"latency {args.latency:g} s, reduction {args.reduction:g} s per level, bandwidth {args.bandwidth:g} B/s; "
           f"cost per particle {'at each rank’s n' if args.cache else f'of N = {args.reference:.0e}'}\n")
-    curves = []
     for total in numbers(args.sizes):
         base = sum(step_time(costs, total, 1, args))
         print(f"**strong scaling, N = {total:.0e}** (one rank: {base:.2f} s per step)\n")
         print("| ranks | particles per rank | ghosts per rank | s per step | speed-up | efficiency | compute | halo | reductions |")
         print("|---|---|---|---|---|---|---|---|---|")
-        speedups = []
         for p in ranks:
             c, h, r = step_time(costs, total, p, args)
             t = c + h + r
             ghosts, _ = halo(total, p)
-            speedups.append(base / t)
             print(f"| {p} | {total / p:.0f} | {ghosts:.0f} | {t:.4g} | {base / t:.1f} | {base / t / p:.0%} | "
                   f"{c / t:.0%} | {h / t:.0%} | {r / t:.0%} |")
         print()
-        curves.append((f"strong, N = {total:.0e}", speedups))
     for n in numbers(args.weak):
         base = sum(step_time(costs, n, 1, args))
         print(f"**weak scaling, {n:.0e} particles per rank** (one rank: {base:.3f} s per step)\n")
@@ -172,23 +168,30 @@ def main():
             print(f"| {p} | {n * p:.0e} | {t:.4g} | {base / t:.0%} | {h / t:.0%} | {r / t:.0%} |")
         print()
     if args.png:
+        import copy
+
         import matplotlib
 
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        fig, ax = plt.subplots(figsize=(6.0, 4.2))
-        ax.plot(ranks, ranks, "k:", linewidth=1, label="ideal")
-        for label, s in curves:
-            ax.plot(ranks, s, marker="o", label=label)
+        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+        for k, total in enumerate(numbers(args.sizes)):
+            for replicated in (False, True):
+                mode = copy.copy(args)
+                mode.replicated = replicated
+                base = sum(step_time(costs, total, 1, mode))
+                eff = [base / sum(step_time(costs, total, p, mode)) / p for p in ranks]
+                ax.plot(ranks, eff, marker="o" if not replicated else ".", linestyle="-" if not replicated else "--",
+                        color=f"C{k}", label=f"N = {total:.0e}, " + ("replicated assembly (today)" if replicated
+                                                                     else "distributed assembly"))
         ax.set_xscale("log", base=2)
-        ax.set_yscale("log", base=2)
+        ax.set_ylim(0, 1.05)
         ax.set_xlabel("MPI ranks")
-        ax.set_ylabel("speed-up over one rank (projected)")
+        ax.set_ylabel("parallel efficiency (projected)")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8, frameon=False)
+        ax.legend(fontsize=7, frameon=False)
         fig.savefig(args.png, dpi=150, bbox_inches="tight")
-
 
 if __name__ == "__main__":
     main()
