@@ -145,6 +145,7 @@ nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const Obs
   nlohmann::json hist;
   for (const auto& [name, values] : rec.steady_histograms(scene.flow.steady_from)) hist[name] = values;
   hist["gap_bin_centres"] = kGapHistogram.centres();
+  hist["gap_contact_bin_centres"] = kGapContactHistogram.centres();
   hist["mu_bin_centres"] = kMuHistogram.centres();
   j["steady_histograms"] = hist;
   j["simplicial_fallbacks"] = rec.fallbacks();
