@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 
 constexpr const char* kObservables[] = {"eta_r/total",      "eta_r/hydrodynamic", "eta_r/contact",
                                         "eta_r/noncontact", "N1", "N2", "microstructure/contact_number",
-                                        "microstructure/sliding_fraction", "velocity/reversal_fraction"};
+                                        "microstructure/sliding_fraction", "velocity/reversal_fraction",
+                                        "shear_rate"};  // the measured mean rate: the abscissa under stress control
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // ------------------------------------------------------------------------------------------------

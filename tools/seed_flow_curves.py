@@ -3,10 +3,11 @@
 configurations) of a scan, with an error that combines the seeds' spread and each run's blocked error.
 
     tools/seed_flow_curves.py SCAN[=LABEL] [SCAN[=LABEL] ...] [--png PNG] [--seed particles.seed]
-                              [--columns eta_r/total,eta_r/contact,...] [--title TEXT]
+                              [--x flow.shear_rate] [--columns eta_r/total,eta_r/contact,...] [--title TEXT]
 
 SCAN is a scan's output directory or its scan.csv; the points of one curve are its completed points grouped by
-flow.shear_rate (and by any other varied key but the seed, each its own curve). For n seeds with means x_i and
+the --x key (flow.shear_rate; flow.stress for a stress-controlled scan, whose column shear_rate is then the
+measured rate), and by any other varied key but the seed, each its own curve. For n seeds with means x_i and
 blocked standard errors σ_i the point is x̄ = Σ x_i / n and its error the larger of the seeds' standard error
 s/√n and the propagated blocked error √(Σ σ_i²)/n: with two or three seeds s is itself uncertain by 50–70 %, so
 neither alone is trusted. Prints one Markdown table per curve (rate, seeds, and each column as x̄ ± error)
@@ -30,18 +31,18 @@ def combine(values, errors):
     return mean, blocked if math.isnan(spread) else max(spread, blocked)
 
 
-def curves(path, seed_key, columns):
+def curves(path, seed_key, columns, x="flow.shear_rate"):
     """{label of the other varied keys: [(rate, seeds, {column: (mean, error)}), ...]} of one scan."""
     _, varied, rows = read_scan(path)
-    if "flow.shear_rate" not in varied:
-        sys.exit(f"{path}: flow.shear_rate is not a varied key (varied: {', '.join(varied)})")
-    others = [k for k in varied if k not in ("flow.shear_rate", seed_key)]
+    if x not in varied:
+        sys.exit(f"{path}: {x} is not a varied key (varied: {', '.join(varied)})")
+    others = [k for k in varied if k not in (x, seed_key)]
     groups = {}
     for r in rows:
         if r["status"] != "completed":
             continue
         key = ", ".join(f"{k.split('.')[-1]} = {r[k]}" for k in others)
-        groups.setdefault(key, {}).setdefault(number(r["flow.shear_rate"]), []).append(r)
+        groups.setdefault(key, {}).setdefault(number(r[x]), []).append(r)
     out = {}
     for key, by_rate in groups.items():
         points = []
@@ -65,6 +66,7 @@ def main():
     parser.add_argument("--seed", default="particles.seed", help="the varied key the points are averaged over")
     parser.add_argument("--columns", default="eta_r/total,eta_r/hydrodynamic,eta_r/contact,eta_r/noncontact,"
                         "microstructure/contact_number,microstructure/sliding_fraction")
+    parser.add_argument("--x", default="flow.shear_rate", help="the varied key of the abscissa")
     parser.add_argument("--title", default="")
     args = parser.parse_args()
     columns = [c for c in args.columns.split(",") if c]
@@ -72,10 +74,10 @@ def main():
     for item in args.scans:
         path, _, label = item.partition("=")
         label = label or os.path.basename(os.path.abspath(path))
-        for key, points in curves(path, args.seed, columns).items():
+        for key, points in curves(path, args.seed, columns, args.x).items():
             name = label + (f" ({key})" if key else "")
             print(f"**{name}**\n")
-            head = ["γ̂", "seeds"] + [c.replace("microstructure/", "") for c in columns]
+            head = ["γ̂" if args.x == "flow.shear_rate" else args.x.split(".")[-1], "seeds"] + [c.replace("microstructure/", "") for c in columns]
             print("| " + " | ".join(head) + " |")
             print("|" + "---|" * len(head))
             for rate, seeds, cells in points:
@@ -101,7 +103,7 @@ def main():
                         capsize=3, label=f"{name} ({seeds} seeds)")
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_xlabel(r"$\hat{\gamma}$")
+        ax.set_xlabel(r"$\hat{\gamma}$" if args.x == "flow.shear_rate" else args.x)
         ax.set_ylabel(r"$\eta_r$ (mean over seeds)")
         if args.title:
             ax.set_title(args.title, fontsize=9)
