@@ -37,7 +37,8 @@ def point_values(directory):
     if fine:
         fc = h.get("gap_contact_bin_centres", CONTACT_BINS)
         width = fc[1] - fc[0]
-        out["fine_mode"] = fc[max(range(len(fine)), key=fine.__getitem__)]
+        if sum(fine) * width >= 1e-3:  # a mode only where the window holds pairs (an empty one has none)
+            out["fine_mode"] = fc[max(range(len(fine)), key=fine.__getitem__)]
         out["first"] = sum(p * width for c, p in zip(fc, fine) if 0.95 <= c < 1.0)
         # The fine window refines the wide bins there: the mass below 0.95 from it where it reaches.
         out["below"] = sum(p * (centres[1] - centres[0]) for c, p in zip(centres, pdf) if c < 0.8) + \
