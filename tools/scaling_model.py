@@ -145,28 +145,34 @@ def main():
     print(f"model: {'replicated assembly (present MPI mode)' if args.replicated else 'distributed assembly'}; "
           f"latency {args.latency:g} s, reduction {args.reduction:g} s per level, bandwidth {args.bandwidth:g} B/s; "
           f"cost per particle {'at each rank’s n' if args.cache else f'of N = {args.reference:.0e}'}\n")
+    def table(title, head, rows):
+        print(title + "\n")
+        print("| " + " | ".join(head) + " |")
+        print("|" + "---|" * len(head))
+        for row in rows:
+            print("| " + " | ".join(row) + " |")
+        print()
+
     for total in numbers(args.sizes):
         base = sum(step_time(costs, total, 1, args))
-        print(f"**strong scaling, N = {total:.0e}** (one rank: {base:.2f} s per step)\n")
-        print("| ranks | particles per rank | ghosts per rank | s per step | speed-up | efficiency | compute | halo | reductions |")
-        print("|---|---|---|---|---|---|---|---|---|")
+        rows = []
         for p in ranks:
             c, h, r = step_time(costs, total, p, args)
             t = c + h + r
-            ghosts, _ = halo(total, p)
-            print(f"| {p} | {total / p:.0f} | {ghosts:.0f} | {t:.4g} | {base / t:.1f} | {base / t / p:.0%} | "
-                  f"{c / t:.0%} | {h / t:.0%} | {r / t:.0%} |")
-        print()
+            rows.append([str(p), f"{total / p:.0f}", f"{halo(total, p)[0]:.0f}", f"{t:.4g}", f"{base / t:.1f}",
+                         f"{base / t / p:.0%}", f"{c / t:.0%}", f"{h / t:.0%}", f"{r / t:.0%}"])
+        table(f"**strong scaling, N = {total:.0e}** (one rank: {base:.2f} s per step)",
+              ["ranks", "particles per rank", "ghosts per rank", "s per step", "speed-up", "efficiency", "compute",
+               "halo", "reductions"], rows)
     for n in numbers(args.weak):
         base = sum(step_time(costs, n, 1, args))
-        print(f"**weak scaling, {n:.0e} particles per rank** (one rank: {base:.3f} s per step)\n")
-        print("| ranks | N | s per step | efficiency | halo | reductions |")
-        print("|---|---|---|---|---|---|")
+        rows = []
         for p in ranks:
             c, h, r = step_time(costs, n * p, p, args)
             t = c + h + r
-            print(f"| {p} | {n * p:.0e} | {t:.4g} | {base / t:.0%} | {h / t:.0%} | {r / t:.0%} |")
-        print()
+            rows.append([str(p), f"{n * p:.0e}", f"{t:.4g}", f"{base / t:.0%}", f"{h / t:.0%}", f"{r / t:.0%}"])
+        table(f"**weak scaling, {n:.0e} particles per rank** (one rank: {base:.3f} s per step)",
+              ["ranks", "N", "s per step", "efficiency", "halo", "reductions"], rows)
     if args.png:
         import copy
 
