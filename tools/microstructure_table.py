@@ -32,7 +32,6 @@ def point_values(directory):
         width = centres[1] - centres[0]
         near = [k for k, c in enumerate(centres) if c < 4.0]  # the short-range forces' reach; beyond, the far tail
         out["mode"] = centres[max(near, key=pdf.__getitem__)]
-        out["below"] = sum(p * width for c, p in zip(centres, pdf) if c < 0.95 - 1e-9 and c > -2)
     fine = h.get("microstructure/gap_pdf_contact")
     if fine:
         fc = h.get("gap_contact_bin_centres", CONTACT_BINS)
@@ -40,7 +39,7 @@ def point_values(directory):
         if sum(fine) * width >= 1e-3:  # a mode only where the window holds pairs (an empty one has none)
             out["fine_mode"] = fc[max(range(len(fine)), key=fine.__getitem__)]
         out["first"] = sum(p * width for c, p in zip(fc, fine) if 0.95 <= c < 1.0)
-        # The fine window refines the wide bins there: the mass below 0.95 from it where it reaches.
+        # The wide bins end at 0.9 and 1.0, so the share below 0.95 needs the fine window (files without it: "–").
         out["below"] = sum(p * (centres[1] - centres[0]) for c, p in zip(centres, pdf) if c < 0.8) + \
             sum(p * width for c, p in zip(fc, fine) if c < 0.95)
     mu, mu_c = h.get("microstructure/mu_pdf"), h.get("mu_bin_centres")
