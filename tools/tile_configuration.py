@@ -13,8 +13,11 @@ import sys
 
 
 def main():
+    if len(sys.argv) > 1 and sys.argv[1] in ("-h", "--help"):
+        print(__doc__.strip())
+        return
     if len(sys.argv) not in (4, 5):
-        sys.exit(__doc__.strip().split("\n\n")[1])
+        sys.exit("usage: " + __doc__.strip().split("\n\n")[1].strip())
     source, target, k = sys.argv[1], sys.argv[2], int(sys.argv[3])
     box, rows = ([float(sys.argv[4])] * 3 if len(sys.argv) == 5 else None), []
     with open(source) as f:
