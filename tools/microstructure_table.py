@@ -17,6 +17,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from accuracy_ensemble import mean_and_error  # noqa: E402
 from flow_curve_table import number, read_scan  # noqa: E402
 
 CONTACT_BINS = [0.8 + 0.005 * (k + 0.5) for k in range(80)]  # kGapContactHistogram, for files without its centres
@@ -53,14 +54,6 @@ def point_values(directory):
     return out
 
 
-def mean_error(values):
-    n = len(values)
-    m = sum(values) / n
-    if n == 1:
-        return m, math.nan
-    return m, math.sqrt(sum((v - m) ** 2 for v in values) / (n - 1) / n)
-
-
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("scan")
@@ -86,7 +79,7 @@ def main():
             if not have:
                 cells.append("–")
                 continue
-            m, e = mean_error(have)
+            m, e = mean_and_error(have)
             cells.append(fmt.format(m) + ("" if math.isnan(e) else " ± " + fmt.format(e)))
         print("| " + " | ".join(cells) + " |")
 

@@ -19,15 +19,14 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from accuracy_ensemble import mean_and_error  # noqa: E402
 from flow_curve_table import number, read_scan  # noqa: E402
 
 
 def combine(values, errors):
     """(mean, error) over seeds: the larger of the spread's standard error and the propagated blocked error."""
-    n = len(values)
-    mean = sum(values) / n
-    spread = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1) / n) if n > 1 else math.nan
-    blocked = math.sqrt(sum(e * e for e in errors)) / n
+    mean, spread = mean_and_error(values)
+    blocked = math.sqrt(sum(e * e for e in errors)) / len(values)
     return mean, blocked if math.isnan(spread) else max(spread, blocked)
 
 
