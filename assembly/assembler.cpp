@@ -45,6 +45,8 @@ void Assembler::set_pairs(int n_particles, const std::vector<IndexPair>& pairs, 
     histories_.swap(carried);
   }
   pairs_ = pairs;
+  evaluated_.clear();
+  counted_.clear();
   pattern_.build(n_particles, pairs_, pattern_changed);
   geometry_.resize(pairs_.size());
   law_direction_.resize(pairs_.size());
@@ -56,8 +58,39 @@ void Assembler::set_pairs(int n_particles, const std::vector<IndexPair>& pairs, 
   rhs_ = Eigen::VectorXd::Zero(6 * n_particles);
 }
 
+void Assembler::set_scope(std::vector<char> evaluated, std::vector<char> counted) {
+  if ((!evaluated.empty() && evaluated.size() != pairs_.size()) || counted.size() != evaluated.size())
+    throw std::invalid_argument("Assembler::set_scope: two flags for every pair are needed");
+  evaluated_ = std::move(evaluated);
+  counted_ = std::move(counted);
+  for (std::size_t p = 0; p < pairs_.size(); ++p)
+    if (!this->evaluated(p))
+      for (auto& r : responses_) r[p] = PairResponse{};
+}
+
+std::vector<double> Assembler::history_slots() const {
+  std::vector<double> slots(histories_.size() * PairHistory::slots, 0.0);
+  for (std::size_t p = 0; p < pairs_.size(); ++p) {
+    if (!counted(p)) continue;
+    for (std::size_t h = p * history_components_; h < (p + 1) * history_components_; ++h)
+      std::copy(histories_[h].value.begin(), histories_[h].value.end(),
+                slots.begin() + static_cast<std::ptrdiff_t>(h * PairHistory::slots));
+  }
+  return slots;
+}
+
+void Assembler::set_history_slots(const std::vector<double>& slots) {
+  if (slots.size() != histories_.size() * PairHistory::slots)
+    throw std::runtime_error("pair histories: " + std::to_string(slots.size()) + " slots for " +
+                             std::to_string(histories_.size()) + " histories");
+  for (std::size_t k = 0; k < histories_.size(); ++k)
+    std::copy_n(slots.begin() + static_cast<std::ptrdiff_t>(k * PairHistory::slots), PairHistory::slots,
+                histories_[k].value.begin());
+}
+
 void Assembler::update_geometry(const LeesEdwardsBox& box, const std::vector<Vec3>& x, const std::vector<double>& a) {
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
+    if (!evaluated(p)) continue;
     PairGeometry& g = geometry_[p];
     g.i = pairs_[p].i;
     g.j = pairs_[p].j;
@@ -123,6 +156,7 @@ void Assembler::assemble(const AssemblyParameters& params, const std::vector<dou
   params_ = params;
   friction_linearised_ = false;
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
+    if (!evaluated(p)) continue;
     const PairGeometry& g = geometry_[p];
     const PairKinematics before = pair_kinematics(g, gather(p, previous) + affine_velocity(g.d, params.shear_rate));
     for (std::size_t c = 0; c < components_.size(); ++c) {
@@ -164,6 +198,7 @@ PairResponse Assembler::law_ahead(std::size_t c, std::size_t p, const PairGeomet
 void Assembler::relinearise(const std::vector<double>& radii, const Eigen::VectorXd& iterate,
                             const Eigen::VectorXd* external, bool exact_geometry) {
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
+    if (!evaluated(p)) continue;
     const Vector12 v = gather(p, iterate) + affine_velocity(geometry_[p].d, params_.shear_rate);
     const PairGeometry at = ahead(p, v, exact_geometry);
     law_direction_[p] = at.n;
@@ -349,6 +384,7 @@ int Assembler::advance_histories(const Eigen::VectorXd& velocity) {
   if (history_components_ == 0) return 0;
   int changed = 0;
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
+    if (!evaluated(p)) continue;
     const PairGeometry& g = geometry_[p];
     const Vector12 v = gather(p, velocity) + affine_velocity(g.d, params_.shear_rate);
     PairKinematics solved = pair_kinematics(g, v);
@@ -384,9 +420,7 @@ void Assembler::restore_histories(ArchiveReader& in) {
   const std::vector<double> slots = in.get_doubles();
   if (slots.size() != histories_.size() * PairHistory::slots)
     throw std::runtime_error("checkpoint: the pair histories do not match the pair list");
-  for (std::size_t k = 0; k < histories_.size(); ++k)
-    std::copy_n(slots.begin() + static_cast<std::ptrdiff_t>(k * PairHistory::slots), PairHistory::slots,
-                histories_[k].value.begin());
+  set_history_slots(slots);
 }
 
 Eigen::VectorXd Assembler::apply_resistance(const std::vector<double>& radii, const Eigen::VectorXd& v) const {

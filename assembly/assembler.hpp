@@ -28,6 +28,18 @@ class Assembler {
 
   // After a neighbour-list rebuild; histories of pairs present before are carried over.
   void set_pairs(int n_particles, const std::vector<IndexPair>& pairs, bool pattern_changed);
+  // Distributed assembly (docs/model.md §7.3.2), after set_pairs: only the pairs flagged `evaluated` are evaluated,
+  // and sums over pairs (stress, microstructure, history exchange) take those flagged `counted`, each pair on one
+  // rank. The others have no geometry and no response, so they add nothing to the system, and their histories
+  // stand still until history_slots/set_history_slots bring them up to date. Empty flags: every pair, one rank.
+  void set_scope(std::vector<char> evaluated, std::vector<char> counted);
+  bool distributed() const { return !evaluated_.empty(); }
+  bool evaluated(std::size_t p) const { return evaluated_.empty() || evaluated_[p] != 0; }
+  bool counted(std::size_t p) const { return counted_.empty() || counted_[p] != 0; }
+  // Every pair's history slots, zero where the pair is not counted here: summed over the ranks they give every
+  // pair's history, which set_history_slots then installs.
+  std::vector<double> history_slots() const;
+  void set_history_slots(const std::vector<double>& slots);
   void update_geometry(const LeesEdwardsBox& box, const std::vector<Vec3>& x, const std::vector<double>& a);
   // `previous` is last step's V' (6N, zero on the first step); `external` an optional 6N load.
   void assemble(const AssemblyParameters& p, const std::vector<double>& radii, const Eigen::VectorXd& previous,
@@ -181,6 +193,7 @@ class Assembler {
   PairHistory history_copy(std::size_t c, std::size_t p) const;
   BlockPattern pattern_;
   std::vector<IndexPair> pairs_;
+  std::vector<char> evaluated_, counted_;  // set_scope; empty: every pair
   std::vector<PairGeometry> geometry_;
   // The direction the pair's non-hydrodynamic normal laws act along: n at x^n, or after a Newton
   // re-linearisation the end-of-step direction the iterate predicts.

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "solver/rank_reduction.hpp"
+
 namespace stribeck {
 
 std::vector<double> HistogramSpec::centres() const {
@@ -36,6 +38,7 @@ Microstructure measure_microstructure(const Assembler& assembler, double asperit
   m.mu_pdf.assign(kMuHistogram.bins, 0.0);
   long sliding = 0;
   for (std::size_t p = 0; p < assembler.pair_count(); ++p) {
+    if (!assembler.counted(p)) continue;
     const double lambda = assembler.geometry(p).h / asperity_height;
     if (add_sample(m.gap_pdf, kGapHistogram, lambda)) {
       gaps += 1;
@@ -46,6 +49,18 @@ Microstructure measure_microstructure(const Assembler& assembler, double asperit
     ++m.contacts;
     if (s.sliding) ++sliding;
     add_sample(m.mu_pdf, kMuHistogram, std::min(s.mu, kMuHistogram.hi * (1 - 1e-12)));
+  }
+  if (assembler.distributed()) {  // each rank counted its own pairs
+    std::vector<double> all;
+    for (const auto* h : {&m.gap_pdf, &m.gap_contact_pdf, &m.mu_pdf}) all.insert(all.end(), h->begin(), h->end());
+    all.insert(all.end(), {gaps, double(m.contacts), double(sliding)});
+    sum_over_ranks(all);
+    std::size_t k = 0;
+    for (auto* h : {&m.gap_pdf, &m.gap_contact_pdf, &m.mu_pdf})
+      for (double& v : *h) v = all[k++];
+    gaps = all[k];
+    m.contacts = std::lround(all[k + 1]);
+    sliding = std::lround(all[k + 2]);
   }
   to_density(m.gap_pdf, kGapHistogram);
   to_density(m.gap_contact_pdf, kGapContactHistogram, gaps);

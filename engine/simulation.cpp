@@ -12,7 +12,12 @@
 #include "engine/explicit_limit.hpp"
 #include "solver/flexible_gmres.hpp"
 #include "solver/line_search.hpp"
+#include "solver/rank_reduction.hpp"
 #include "solver/refinement.hpp"
+#include "geometry/slab_partition.hpp"
+#ifdef STRIBECK_HAVE_PETSC
+#include "solver/petsc_session.hpp"
+#endif
 
 namespace stribeck {
 
@@ -44,6 +49,74 @@ Simulation::Simulation(const Scene& scene, const Configuration& configuration)
     if (scene.flow.control == FlowControl::stress)
       throw std::invalid_argument("time.contact_step = \"consistent\" does not support flow.control = \"stress\"");
   }
+#ifdef STRIBECK_HAVE_PETSC
+  rank_ = PetscSession::rank();
+  ranks_ = PetscSession::size();
+#endif
+  if (ranks_ > 1) {
+    const std::string reason = replicated_reason();
+    distributed_ = reason.empty() && solver_->set_block_owners(std::vector<int>(x_.size(), 0));
+    assembly_mode_ = distributed_ ? "distributed over " + std::to_string(ranks_) + " ranks"
+                                  : "replicated on " + std::to_string(ranks_) + " ranks: " +
+                                        (reason.empty() ? "the linear solver needs the whole matrix" : reason);
+  }
+}
+
+// The schemes whose every use of the pairs is a sum over pairs or a pair's own update: the others evaluate the
+// whole system outside the solver (the consistent step's merit, the line search's exact residual, GMRES on the
+// sliding coupling, the error controller's filter, the explicit stability limit).
+std::string Simulation::replicated_reason() const {
+  if (scene_.time.scheme != Scheme::implicit) return "time.scheme = \"explicit\"";
+  if (consistent()) return "time.contact_step = \"consistent\"";
+  if (scene_.time.sliding == SlidingScheme::implicit_normal_force) return "time.sliding = \"implicit\"";
+  if (scene_.time.tolerance > 0) return "time.tolerance > 0";
+  if (scene_.time.newton_iterations > 0 && scene_.time.newton_geometry == NewtonGeometry::exact &&
+      scene_.time.newton_damping == NewtonDamping::line_search)
+    return "time.newton_damping = \"line_search\"";
+  return "";
+}
+
+long Simulation::own_particles() const {
+  if (!distributed_) return static_cast<long>(x_.size());
+  return static_cast<long>(std::count(owner_.begin(), owner_.end(), rank_));
+}
+
+// Slabs of equal count across z for the particles where they are now: rebalanced at every rebuild of the pair
+// list, so that migration in z never leaves a rank more than the skin's worth of particles out of its slab.
+void Simulation::partition() {
+  if (!distributed_) return;
+  owner_ = slab_partition(x_, ranks_);
+  solver_->set_block_owners(owner_);
+  PairScope scope = pair_scope(neighbours_->pairs(), owner_, rank_);
+  evaluated_pairs_ = scope.evaluated_pairs;
+  assembler_->set_scope(std::move(scope.evaluated), std::move(scope.counted));
+}
+
+// Each pair is counted on one rank, whose history of it is current: their sum is every pair's history.
+void Simulation::share_pair_histories() {
+  if (!distributed_) return;
+  std::vector<double> slots = assembler_->history_slots();
+  sum_over_ranks(slots);
+  assembler_->set_history_slots(slots);
+}
+
+std::pair<double, IndexPair> Simulation::largest_overlap() const {
+  double largest = 0;
+  IndexPair worst{0, 0};
+  for (std::size_t p = 0; p < assembler_->pair_count(); ++p) {
+    if (!assembler_->evaluated(p)) continue;
+    const double overlap = -assembler_->geometry(p).h;
+    if (overlap > largest) {
+      largest = overlap;
+      worst = {assembler_->geometry(p).i, assembler_->geometry(p).j};
+    }
+  }
+  if (!distributed_) return {largest, worst};
+  const double global = max_over_ranks(largest);
+  std::vector<long> pair{-1, -1};
+  if (largest == global) pair = {worst.i, worst.j};
+  max_over_ranks(pair);
+  return {global, IndexPair{static_cast<int>(pair[0]), static_cast<int>(pair[1])}};
 }
 
 Simulation::~Simulation() = default;
@@ -79,8 +152,10 @@ double Simulation::choose_dt() const {
 void Simulation::rebuild_if_needed(StepReport& report) {
   if (!neighbours_->needs_rebuild()) return;
   const auto t0 = Clock::now();
+  share_pair_histories();  // a pair may change ranks with the new slabs
   const bool changed = neighbours_->build(box_, x_, a_);
   assembler_->set_pairs(static_cast<int>(x_.size()), neighbours_->pairs(), changed);
+  partition();
   report.rebuilt = true;
   seconds_.neighbour += seconds_since(t0);
 }
@@ -137,6 +212,18 @@ void Simulation::apply_system(const Eigen::VectorXd& in, Eigen::VectorXd& out) c
 }
 
 double Simulation::system_residual(const Eigen::VectorXd& b, const Eigen::VectorXd& x) const {
+  if (distributed_) {  // this rank's rows alone are right: their squares summed over the ranks
+    Eigen::VectorXd r;
+    apply_system(x, r);
+    double squares[2] = {0, 0};
+    for (std::size_t i = 0; i < x_.size(); ++i)
+      if (owner_[i] == rank_) {
+        squares[0] += (b - r).segment<6>(6 * static_cast<Eigen::Index>(i)).squaredNorm();
+        squares[1] += b.segment<6>(6 * static_cast<Eigen::Index>(i)).squaredNorm();
+      }
+    sum_over_ranks(squares, 2);
+    return squares[1] > 0 ? std::sqrt(squares[0] / squares[1]) : std::sqrt(squares[0]);
+  }
   if (!assembler_->has_coupling()) return relative_residual(assembler_->matrix(), b.data(), x.data());
   Eigen::VectorXd r;
   apply_system(x, r);
@@ -300,21 +387,14 @@ StepReport Simulation::step() {
 
   auto t0 = Clock::now();
   assembler_->update_geometry(box_, x_, a_);
-  std::size_t worst = 0;
   report.start_strain = strain_;
   report.start_step = step_;
-  for (std::size_t p = 0; p < assembler_->pair_count(); ++p) {
-    const double overlap = -assembler_->geometry(p).h;
-    if (overlap > report.max_overlap) {
-      report.max_overlap = overlap;
-      worst = p;
-    }
-  }
+  const auto [overlap, worst] = largest_overlap();
+  report.max_overlap = overlap;
   if (report.max_overlap > kDivergentOverlap) {
-    const PairGeometry& g = assembler_->geometry(worst);
     std::ostringstream os;
-    os << "step " << step_ << ", strain " << strain_ << ": base spheres " << g.i << " and " << g.j << " overlap by "
-       << report.max_overlap << " (limit " << kDivergentOverlap << ")";
+    os << "step " << step_ << ", strain " << strain_ << ": base spheres " << worst.i << " and " << worst.j
+       << " overlap by " << report.max_overlap << " (limit " << kDivergentOverlap << ")";
     throw DivergenceError(os.str());
   }
   AssemblyParameters params;
@@ -348,6 +428,7 @@ StepReport Simulation::step() {
     if (shorten_step(report) || newton(report, external) || halve_failed_step(report)) return false;
     check_step(report);
     changed = assembler_->advance_histories(velocity_);
+    if (distributed_) changed = static_cast<int>(sum_over_ranks(static_cast<long>(changed)));
     return true;
   };
   for (;;) {
@@ -416,6 +497,7 @@ void Simulation::restore(ArchiveReader& in) {
   neighbours_->restore(in);
   assembler_->set_pairs(static_cast<int>(x_.size()), neighbours_->pairs(), true);
   assembler_->restore_histories(in);
+  partition();
 }
 
 double Simulation::velocity_correlation() const {

@@ -99,9 +99,20 @@ class Simulation {
   // At a checkpoint: the solver keeps nothing a resumed run would not have (LinearSolver::start_afresh).
   void start_solver_afresh() { solver_->start_afresh(); }
   long analyses() const { return analyses_; }
+  // How the ranks share the assembly (docs/model.md §7.3.2): "serial", "distributed over K ranks" or
+  // "replicated on K ranks: <why>".
+  const std::string& assembly_mode() const { return assembly_mode_; }
+  bool distributed() const { return distributed_; }
+  // Under distributed assembly: the particles (and pairs evaluated) of this rank.
+  long own_particles() const;
+  long evaluated_pairs() const { return evaluated_pairs_; }
+  // Every pair's history brought to every rank, collectively (a no-op unless distributed): before the pair list
+  // or the slabs change, and before save().
+  void share_pair_histories();
 
   // Everything the next step depends on, bitwise: positions, velocities, strain and offset,
-  // the pair list with its skin bookkeeping, and the contact springs.
+  // the pair list with its skin bookkeeping, and the contact springs. Under distributed assembly call
+  // share_pair_histories() on every rank first: each rank keeps only the springs of its own pairs current.
   void save(ArchiveWriter& out) const;
   void restore(ArchiveReader& in);
   // Strain, time and step count back to zero, the state kept: a run branched from another's checkpoint.
@@ -166,6 +177,12 @@ class Simulation {
   // The displacement one step may carry before the step is shortened: time.max_displacement, or with error
   // control kControlledDisplacement of the smallest radius.
   double displacement_bound() const;
+  // Distributed assembly (docs/model.md §7.3.2): why it cannot serve this scene ("" when it can), and the slabs
+  // of a new pair list.
+  std::string replicated_reason() const;
+  void partition();
+  // The largest base-sphere overlap over the listed pairs, with its pair (over all ranks).
+  std::pair<double, IndexPair> largest_overlap() const;
 
   Scene scene_;
   LeesEdwardsBox box_;
@@ -183,6 +200,11 @@ class Simulation {
   Eigen::VectorXd external_;
   StressBreakdown stress_;
   PhaseSeconds seconds_;
+  bool distributed_ = false;
+  int rank_ = 0, ranks_ = 1;
+  std::string assembly_mode_ = "serial";
+  std::vector<int> owner_;  // each particle's rank under distributed assembly
+  long evaluated_pairs_ = 0;
   std::vector<Vec3> step_displacement_;  // move()'s non-affine displacements, kept so a step allocates nothing
 };
 

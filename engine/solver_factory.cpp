@@ -74,6 +74,9 @@ std::unique_ptr<LinearSolver> make_solver(const SolverSection& s, long particles
 #endif
   }
 #ifdef STRIBECK_HAVE_PETSC
+  // On several ranks no rank holds the whole matrix a CHOLMOD fallback would need (distributed assembly,
+  // docs/model.md §7.3.2), so "auto" is CG + pbjacobi alone there, whatever the size.
+  if (s.backend == SolverBackend::automatic && PetscSession::size() > 1) return make_petsc(s);
   if (auto_prefers_iterative(s, particles) && PetscSession::running()) {
     const std::string reason = "N = " + std::to_string(particles) + " >= " + std::to_string(kIterativeFromParticles);
     FallbackSolver::Limits limits;

@@ -1,6 +1,9 @@
 #include "engine/stress.hpp"
 
+#include <algorithm>
 #include <cmath>
+
+#include "solver/rank_reduction.hpp"
 
 namespace stribeck {
 
@@ -42,6 +45,7 @@ StressBreakdown compute_stress(const Assembler& assembler, const Eigen::VectorXd
       out.details.push_back({components[c]->name() + "_tangential", Mat3::Zero()});
     }
   for (std::size_t p = 0; p < assembler.pair_count(); ++p) {
+    if (!assembler.counted(p)) continue;
     const PairGeometry& g = assembler.geometry(p);
     for (std::size_t c = 0; c < components.size(); ++c) {
       if (!assembler.active(c, p)) continue;
@@ -57,6 +61,15 @@ StressBreakdown compute_stress(const Assembler& assembler, const Eigen::VectorXd
       add(out.details[2 * k].second, -g.d, assembler.end_of_step_force(c, p, velocity, Part::normal).head<3>());
       add(out.details[2 * k + 1].second, -g.d, assembler.end_of_step_force(c, p, velocity, Part::tangential).head<3>());
     }
+  }
+  if (assembler.distributed()) {  // each rank summed the pairs it counts
+    std::vector<double> sums;
+    for (const Mat3& m : out.by_component) sums.insert(sums.end(), m.data(), m.data() + 9);
+    for (const auto& d : out.details) sums.insert(sums.end(), d.second.data(), d.second.data() + 9);
+    sum_over_ranks(sums);
+    std::size_t k = 0;
+    for (Mat3& m : out.by_component) std::copy_n(sums.begin() + 9 * k++, 9, m.data());
+    for (auto& d : out.details) std::copy_n(sums.begin() + 9 * k++, 9, d.second.data());
   }
   for (auto& d : out.details) d.second /= volume;
   for (Mat3& m : out.by_component) m /= volume;

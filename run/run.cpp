@@ -61,7 +61,8 @@ bool completed_summary(const std::string& path) {
   }
 }
 
-// Under mpirun every rank runs the same replicated simulation (docs/model.md §7.3); one of them writes.
+// Under mpirun every rank runs the same simulation, replicated or with the assembly distributed (docs/model.md
+// §7.3.2); one of them writes.
 bool writes_output() {
 #ifdef STRIBECK_HAVE_PETSC
   return PetscSession::rank() == 0;
@@ -168,6 +169,7 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
     last_snapshot_step = frames.back().step;
     schedule.snapshots = static_cast<std::int64_t>(frames.size());
     out->write_attribute("/parameters", "solver", sim.solver_description());
+    out->write_attribute("/parameters", "assembly", sim.assembly_mode());
     out->append_observable("histogram_bins/gap_lambda_c", 0, 0, 0, kGapHistogram.centres());
     out->append_observable("histogram_bins/gap_lambda_c_contact", 0, 0, 0, kGapContactHistogram.centres());
     out->append_observable("histogram_bins/mu", 0, 0, 0, kMuHistogram.centres());
@@ -194,7 +196,9 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
     // The results file first: a checkpoint that counts a snapshot the file has not flushed would, after a
     // SIGKILL, resume past a frame that is then lost (a snapshot and a checkpoint often share a step).
     if (out) out->flush();
+    sim.share_pair_histories();  // collective: every rank, before the writer saves
     if (writer) write_checkpoint(scene, sim, rec, schedule);
+    else sim.start_solver_afresh();  // as write_checkpoint does, so that every rank's solver starts alike
     checkpointed_step = sim.steps();
     checkpointed_strain = sim.strain();
   };

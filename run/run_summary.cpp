@@ -157,6 +157,7 @@ nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const Obs
                   {"factorization", s.factorization}, {"solve", s.solve}, {"stress_and_motion", s.other},
                   {"wall", wall_seconds}};
   j["solver"] = sim.solver_description();
+  j["assembly"] = sim.assembly_mode();
   const char* omp = std::getenv("OMP_NUM_THREADS");
   const char* blas = std::getenv("OPENBLAS_NUM_THREADS");
   j["threads"] = {{"OMP_NUM_THREADS", omp ? omp : "unset"}, {"OPENBLAS_NUM_THREADS", blas ? blas : "unset"}};

@@ -3,6 +3,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/symmetric_matrix.hpp"
 
@@ -45,6 +46,14 @@ class LinearSolver {
   // solve does what a new solver's first one would: a run resumed from a checkpoint taken here then
   // repeats the uninterrupted run bit for bit.
   virtual void start_afresh() {}
+  // Distributed assembly (docs/model.md §7.3.2): the rank of each 6-unknown block (particle). This rank's
+  // rows of the matrices and right-hand sides passed from then on are those of its own blocks and are the only
+  // ones read; every rank still gets the whole solution back, and the residual reported is the global one.
+  // False when the backend cannot solve a system so assembled (then every rank must assemble all of it).
+  virtual bool set_block_owners(const std::vector<int>& owner) {
+    (void)owner;
+    return false;
+  }
 };
 
 // |b - A x| / |b| (1 when b = 0 and x != 0 is not a solution; 0 when both vanish).

@@ -112,6 +112,21 @@ struct PetscSolver::Impl {
   std::vector<PetscInt> diagonal_start, off_diagonal_start, diagonal_next, off_diagonal_next;
 
   std::vector<double> block_points;  // set_block_points; rigid-body near-null space when not empty
+
+  // set_block_owners: PETSc block place[q] holds particle block q; own_blocks[k] is the particle block of our k-th
+  // PETSc block. Then every entry's CSC index is kept, split as AIJ stores our rows (diagonal and off-diagonal
+  // part): the rows are no longer in CSC order.
+  std::vector<int> owners;
+  bool owners_changed = false;
+  std::vector<PetscInt> place;
+  std::vector<int> own_blocks;
+  std::vector<int> diagonal_source, off_diagonal_source;
+  bool partitioned() const { return !owners.empty(); }
+  PetscInt petsc_row(int r) const { return partitioned() ? place[r / 6] * 6 + r % 6 : r; }
+  void build_partitioned_rows(const SymmetricCsc& A);
+  void keep_sources_only();
+  void copy_in(const double* from, Vec to) const;
+  double global_residual(double& b_norm);
   long matrix_builds = 0, pc_builds = 0;
   bool pc_current = false;  // a preconditioner exists for the current pattern
   int solves_on_pc = 0;     // solves since it was built
@@ -230,15 +245,83 @@ void PetscSolver::Impl::destroy_all() {
   destroy_matrix();
 }
 
+// Our rows in the PETSc order of the owners: the same both-triangle walk, each row then sorted by column with the
+// CSC index of each entry alongside.
+void PetscSolver::Impl::build_partitioned_rows(const SymmetricCsc& A) {
+  const int blocks = n / 6;
+  if (static_cast<int>(owners.size()) != blocks)
+    throw std::runtime_error("PETSc: " + std::to_string(owners.size()) + " block owners for " +
+                             std::to_string(blocks) + " blocks");
+  std::vector<PetscInt> first(size + 1, 0);
+  for (int q = 0; q < blocks; ++q) {
+    if (owners[q] < 0 || owners[q] >= size) throw std::runtime_error("PETSc: a block owner is not a rank");
+    ++first[owners[q] + 1];
+  }
+  for (int r = 0; r < size; ++r) first[r + 1] += first[r];
+  place.assign(blocks, 0);
+  own_blocks.clear();
+  std::vector<PetscInt> next(first.begin(), first.end() - 1);
+  for (int q = 0; q < blocks; ++q) {
+    place[q] = next[owners[q]]++;
+    if (owners[q] == rank) own_blocks.push_back(q);
+  }
+  row0 = 6 * first[rank];
+  row1 = 6 * first[rank + 1];
+  const PetscInt local = row1 - row0;
+  auto mine = [&](PetscInt r) { return r >= row0 && r < row1; };
+  row_ptr.assign(local + 1, 0);
+  for (int c = 0; c < n; ++c)
+    for (int k = A.colptr[c]; k < A.colptr[c + 1]; ++k) {
+      const int r = A.rowind[k];
+      if (mine(petsc_row(r))) ++row_ptr[petsc_row(r) - row0 + 1];
+      if (r != c && mine(petsc_row(c))) ++row_ptr[petsc_row(c) - row0 + 1];
+    }
+  for (PetscInt i = 0; i < local; ++i) row_ptr[i + 1] += row_ptr[i];
+  std::vector<std::pair<PetscInt, int>> entries(row_ptr[local]);
+  std::vector<PetscInt> fill(row_ptr.begin(), row_ptr.end() - 1);
+  for (int c = 0; c < n; ++c)
+    for (int k = A.colptr[c]; k < A.colptr[c + 1]; ++k) {
+      const int r = A.rowind[k];
+      const PetscInt R = petsc_row(r), C = petsc_row(c);
+      if (mine(R)) entries[fill[R - row0]++] = {C, k};
+      if (r != c && mine(C)) entries[fill[C - row0]++] = {R, k};
+    }
+  cols.resize(entries.size());
+  source.resize(entries.size());
+  for (PetscInt i = 0; i < local; ++i) {
+    std::sort(entries.begin() + row_ptr[i], entries.begin() + row_ptr[i + 1]);
+    for (PetscInt k = row_ptr[i]; k < row_ptr[i + 1]; ++k) {
+      cols[k] = entries[k].first;
+      source[k] = entries[k].second;
+    }
+  }
+  PetscInt longest = 0;
+  for (PetscInt i = 0; i < local; ++i) longest = std::max(longest, row_ptr[i + 1] - row_ptr[i]);
+  row_values.resize(longest);
+}
+
+// After the layout check: each AIJ entry's CSC index, diagonal and off-diagonal part apart, in AIJ's order.
+void PetscSolver::Impl::keep_sources_only() {
+  diagonal_source.clear();
+  off_diagonal_source.clear();
+  for (std::size_t k = 0; k < cols.size(); ++k)
+    (cols[k] >= row0 && cols[k] < row1 ? diagonal_source : off_diagonal_source).push_back(source[k]);
+  std::vector<PetscInt>().swap(cols);
+  std::vector<int>().swap(source);
+  std::vector<PetscScalar>().swap(row_values);
+}
+
 void PetscSolver::Impl::build_matrix(const SymmetricCsc& A) {
   destroy_matrix();
   direct = false;
   n = A.n;
   // Whole 6×6 blocks per rank keep a particle's rows together, which pbjacobi and gamg rely on.
   bs = n % 6 == 0 ? 6 : 1;
+  if (partitioned() && bs != 6) throw std::runtime_error("PETSc: block owners need 6 unknowns a block");
   const PetscInt blocks = n / bs, share = blocks / size, extra = blocks % size;
   row0 = bs * (rank * share + std::min<PetscInt>(rank, extra));
   row1 = row0 + bs * (share + (rank < extra ? 1 : 0));
+  if (partitioned()) build_partitioned_rows(A);
   const PetscInt local = row1 - row0;
   auto mine = [&](PetscInt r) { return r >= row0 && r < row1; };
 
@@ -253,33 +336,35 @@ void PetscSolver::Impl::build_matrix(const SymmetricCsc& A) {
   // Both triangles of our rows from the lower triangle. Walking the columns in order appends to row i
   // first its lower entries (columns c < i, in order) and then, at column i, its diagonal and upper
   // entries (rowind sorted), so every row comes out sorted without a sort.
-  row_ptr.assign(local + 1, 0);
-  for (int c = 0; c < n; ++c)
-    for (int k = A.colptr[c]; k < A.colptr[c + 1]; ++k) {
-      const int r = A.rowind[k];
-      if (mine(r)) ++row_ptr[r - row0 + 1];
-      if (r != c && mine(c)) ++row_ptr[c - row0 + 1];
-    }
-  for (PetscInt i = 0; i < local; ++i) row_ptr[i + 1] += row_ptr[i];
-  cols.resize(row_ptr[local]);
-  // Only the MatSetValues path (matrix types other than AIJ) needs to know where each value comes from.
-  source.resize(aij ? 0 : row_ptr[local]);
-  PetscInt longest = 0;
-  for (PetscInt i = 0; i < local; ++i) longest = std::max(longest, row_ptr[i + 1] - row_ptr[i]);
-  row_values.resize(aij ? 0 : longest);
-  std::vector<PetscInt> next(row_ptr.begin(), row_ptr.end() - 1);
-  for (int c = 0; c < n; ++c)
-    for (int k = A.colptr[c]; k < A.colptr[c + 1]; ++k) {
-      const int r = A.rowind[k];
-      if (mine(r)) {
-        if (!aij) source[next[r - row0]] = k;
-        cols[next[r - row0]++] = c;
+  if (!partitioned()) {
+    row_ptr.assign(local + 1, 0);
+    for (int c = 0; c < n; ++c)
+      for (int k = A.colptr[c]; k < A.colptr[c + 1]; ++k) {
+        const int r = A.rowind[k];
+        if (mine(r)) ++row_ptr[r - row0 + 1];
+        if (r != c && mine(c)) ++row_ptr[c - row0 + 1];
       }
-      if (r != c && mine(c)) {
-        if (!aij) source[next[c - row0]] = k;
-        cols[next[c - row0]++] = r;
+    for (PetscInt i = 0; i < local; ++i) row_ptr[i + 1] += row_ptr[i];
+    cols.resize(row_ptr[local]);
+    // Only the MatSetValues path (matrix types other than AIJ) needs to know where each value comes from.
+    source.resize(aij ? 0 : row_ptr[local]);
+    PetscInt longest = 0;
+    for (PetscInt i = 0; i < local; ++i) longest = std::max(longest, row_ptr[i + 1] - row_ptr[i]);
+    row_values.resize(aij ? 0 : longest);
+    std::vector<PetscInt> next(row_ptr.begin(), row_ptr.end() - 1);
+    for (int c = 0; c < n; ++c)
+      for (int k = A.colptr[c]; k < A.colptr[c + 1]; ++k) {
+        const int r = A.rowind[k];
+        if (mine(r)) {
+          if (!aij) source[next[r - row0]] = k;
+          cols[next[r - row0]++] = c;
+        }
+        if (r != c && mine(c)) {
+          if (!aij) source[next[c - row0]] = k;
+          cols[next[c - row0]++] = r;
+        }
       }
-    }
+  }
 
   if (aij) {
     // AIJ takes our rows as they are (zeros), so that values go straight into its arrays from the first solve
@@ -324,8 +409,10 @@ void PetscSolver::Impl::build_matrix(const SymmetricCsc& A) {
   if (aij) {
     if (!same_layout()) throw std::runtime_error("PETSc: AIJ did not keep the rows it was given");
     direct = true;
-    keep_row_starts_only();
+    if (partitioned()) keep_sources_only();
+    else keep_row_starts_only();
   }
+  owners_changed = false;
 
   // A fresh KSP rather than KSPSetOperators on the old one: a PC must not reuse symbolic factors (ICC,
   // Cholesky, GAMG aggregates) of the previous pattern, and PETSc cannot always tell a new pattern apart.
@@ -368,7 +455,19 @@ bool PetscSolver::Impl::same_layout() const {
 }
 
 void PetscSolver::Impl::insert_values(const SymmetricCsc& A) {
-  if (direct) {
+  if (direct && partitioned()) {
+    Mat diag = matrix, off = nullptr;
+    if (size > 1) check(MatMPIAIJGetSeqAIJ(matrix, &diag, &off, nullptr), "MatMPIAIJGetSeqAIJ");
+    PetscScalar *d = nullptr, *o = nullptr;
+    check(MatSeqAIJGetArray(diag, &d), "MatSeqAIJGetArray");
+    for (std::size_t k = 0; k < diagonal_source.size(); ++k) d[k] = A.values[diagonal_source[k]];
+    check(MatSeqAIJRestoreArray(diag, &d), "MatSeqAIJRestoreArray");
+    if (off) {
+      check(MatSeqAIJGetArray(off, &o), "MatSeqAIJGetArray");
+      for (std::size_t k = 0; k < off_diagonal_source.size(); ++k) o[k] = A.values[off_diagonal_source[k]];
+      check(MatSeqAIJRestoreArray(off, &o), "MatSeqAIJRestoreArray");
+    }
+  } else if (direct) {
     Mat diag = matrix, off = nullptr;
     if (size > 1) check(MatMPIAIJGetSeqAIJ(matrix, &diag, &off, nullptr), "MatMPIAIJGetSeqAIJ");
     PetscScalar *d = nullptr, *o = nullptr;
@@ -470,7 +569,12 @@ void PetscSolver::Impl::set_rigid_body_null_space() {
     check(VecDuplicate(x, &modes[m]), "VecDuplicate");
     PetscScalar* v = nullptr;
     check(VecGetArray(modes[m], &v), "VecGetArray");
-    std::copy(rigid[m].begin() + row0, rigid[m].begin() + row1, v);
+    if (partitioned()) {
+      for (std::size_t k = 0; k < own_blocks.size(); ++k)
+        std::copy_n(rigid[m].begin() + 6 * own_blocks[k], 6, v + 6 * k);
+    } else {
+      std::copy(rigid[m].begin() + row0, rigid[m].begin() + row1, v);
+    }
     check(VecRestoreArray(modes[m], &v), "VecRestoreArray");
   }
   for (int m = 0; m < 6; ++m) {  // Gram–Schmidt, twice for round-off
@@ -491,6 +595,40 @@ void PetscSolver::Impl::set_rigid_body_null_space() {
 
 void PetscSolver::set_block_points(std::vector<double> xyz) { impl_->block_points = std::move(xyz); }
 
+bool PetscSolver::set_block_owners(const std::vector<int>& owner) {
+  if (owner != impl_->owners) {
+    impl_->owners = owner;
+    impl_->owners_changed = true;
+  }
+  return true;
+}
+
+// Our rows of a 6N vector in particle order into a PETSc vector.
+void PetscSolver::Impl::copy_in(const double* from, Vec to) const {
+  PetscScalar* p = nullptr;
+  check(VecGetArray(to, &p), "VecGetArray");
+  if (partitioned()) {
+    for (std::size_t k = 0; k < own_blocks.size(); ++k) std::copy_n(from + 6 * own_blocks[k], 6, p + 6 * k);
+  } else {
+    std::copy(from + row0, from + row1, p);
+  }
+  check(VecRestoreArray(to, &p), "VecRestoreArray");
+}
+
+// |b - A x| / |b| over every rank's rows, from the PETSc matrix: under distributed assembly no rank holds the rest.
+double PetscSolver::Impl::global_residual(double& b_norm) {
+  Vec r = nullptr;
+  check(VecDuplicate(b, &r), "VecDuplicate");
+  check(MatMult(matrix, x, r), "MatMult");
+  check(VecAYPX(r, -1.0, b), "VecAYPX");
+  PetscReal rn = 0, bn = 0;
+  check(VecNorm(r, NORM_2, &rn), "VecNorm");
+  check(VecNorm(b, NORM_2, &bn), "VecNorm");
+  VecDestroy(&r);
+  b_norm = bn;
+  return bn > 0 ? rn / bn : (rn > 0 ? 1.0 : 0.0);
+}
+
 std::string PetscSolver::describe() const { return impl_->description; }
 long PetscSolver::matrix_builds() const { return impl_->matrix_builds; }
 void PetscSolver::start_afresh() { impl_->pc_current = false; }
@@ -505,14 +643,20 @@ SolveStats PetscSolver::solve(const SymmetricCsc& A, const double* rhs, double* 
   SolveStats stats;
 
   auto t0 = Clock::now();
-  if (!s.matrix || A.pattern_version != s.pattern_version || A.n != s.n) {
+  if (!s.matrix || A.pattern_version != s.pattern_version || A.n != s.n || s.owners_changed) {
     s.build_matrix(A);
     stats.analyzed = true;
   }
   stats.seconds_analysis = seconds_since(t0);
 
   double bb = 0;
-  for (int k = 0; k < A.n; ++k) bb += rhs[k] * rhs[k];
+  if (s.partitioned()) {
+    for (int q : s.own_blocks)
+      for (int m = 0; m < 6; ++m) bb += rhs[6 * q + m] * rhs[6 * q + m];
+    MPI_Allreduce(MPI_IN_PLACE, &bb, 1, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD);
+  } else {
+    for (int k = 0; k < A.n; ++k) bb += rhs[k] * rhs[k];
+  }
   if (bb == 0) {
     // x = 0 exactly, where a KSP could never meet rtol·|b| = 0 and would run to its iteration limit.
     std::fill(solution, solution + A.n, 0.0);
@@ -521,14 +665,8 @@ SolveStats PetscSolver::solve(const SymmetricCsc& A, const double* rhs, double* 
 
   t0 = Clock::now();
   s.insert_values(A);
-  const PetscInt local = s.row1 - s.row0;
-  PetscScalar* p = nullptr;
-  check(VecGetArray(s.b, &p), "VecGetArray");
-  std::copy(rhs + s.row0, rhs + s.row0 + local, p);
-  check(VecRestoreArray(s.b, &p), "VecRestoreArray");
-  check(VecGetArray(s.x, &p), "VecGetArray");
-  std::copy(solution + s.row0, solution + s.row0 + local, p);
-  check(VecRestoreArray(s.x, &p), "VecRestoreArray");
+  s.copy_in(rhs, s.b);
+  s.copy_in(solution, s.x);
 
   const bool reuse = s.options.reuse_preconditioner > 0 && s.pc_current &&
                      s.solves_on_pc < s.options.reuse_preconditioner;
@@ -573,10 +711,15 @@ SolveStats PetscSolver::solve(const SymmetricCsc& A, const double* rhs, double* 
     const PetscScalar* q = nullptr;
     Vec whole = s.size > 1 ? s.x_all : s.x;
     check(VecGetArrayRead(whole, &q), "VecGetArrayRead");
-    std::copy(q, q + A.n, solution);
+    if (s.partitioned()) {
+      for (int b = 0; b < A.n / 6; ++b) std::copy_n(q + 6 * s.place[b], 6, solution + 6 * b);
+    } else {
+      std::copy(q, q + A.n, solution);
+    }
     check(VecRestoreArrayRead(whole, &q), "VecRestoreArrayRead");
-    // Every rank holds the same x and A, so every rank takes the same branch here.
-    stats.relative_residual = relative_residual(A, rhs, solution);
+    // Every rank holds the same x (and, replicated, the same A), so every rank takes the same branch here.
+    double b_norm = 0;
+    stats.relative_residual = s.partitioned() ? s.global_residual(b_norm) : relative_residual(A, rhs, solution);
     if (!iterative || stats.relative_residual <= s.options.rtol) break;
     check(KSPSetReusePreconditioner(s.ksp, PETSC_TRUE), "KSPSetReusePreconditioner");
   }

@@ -1,6 +1,7 @@
 // Iterative (or PETSc-direct) solves through a PETSc KSP (docs/model.md §7.3), behind the same interface as CHOLMOD.
 //
-// Distribution: every rank passes the same, replicated CSC. The PETSc matrix and vectors live on
+// Distribution: every rank passes the same, replicated CSC, or, after set_block_owners, a CSC whose own rows alone
+// are right (distributed assembly). The PETSc matrix and vectors live on
 // PETSC_COMM_WORLD with each rank owning a contiguous range of whole 6-row blocks; a rank inserts only its
 // own rows (both triangles, rebuilt from the lower one) and every rank gets the whole solution back, so
 // the callers on all ranks continue identically.
@@ -53,6 +54,8 @@ class PetscSolver final : public LinearSolver {
   // Throws std::runtime_error, with PETSc's reason name, when the KSP does not converge.
   SolveStats solve(const SymmetricCsc& A, const double* b, double* x) override;
   void start_afresh() override;
+  // The PETSc rows then follow the owners: rank r's blocks, in particle order, after those of ranks below r.
+  bool set_block_owners(const std::vector<int>& owner) override;
 
   // The point of each 6-unknown block (3 doubles per block: its particle's centre), from which the next solves
   // give the matrix the six rigid-body motions as its near-null space (translations, and rotations
