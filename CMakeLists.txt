@@ -133,6 +133,19 @@ if(STRIBECK_PETSC)
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi_matches_serial.sh ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:stribeck>
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests/data/mpi_scene.toml ${CMAKE_CURRENT_BINARY_DIR}/mpi_matches_serial)
   set_tests_properties(mpi_matches_serial PROPERTIES LABELS mpi TIMEOUT 60 ENVIRONMENT "${MPI_TEST_ENVIRONMENT}")
+  # Distributed assembly (docs/model.md §7.3.2): 2 ranks against 1 over 50 steps, a 2-rank checkpoint resumed
+  # on 1, 2 and 3 ranks, and a system assembled in parts solved on 2 and 3 ranks.
+  add_test(NAME mpi_distributed_run
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/distributed_run_matches_serial.sh ${MPIEXEC_EXECUTABLE}
+                   $<TARGET_FILE:stribeck> ${CMAKE_CURRENT_SOURCE_DIR}/tests/data/restart_scene.toml
+                   ${CMAKE_CURRENT_BINARY_DIR}/distributed_run)
+  set_tests_properties(mpi_distributed_run PROPERTIES LABELS mpi TIMEOUT 120 ENVIRONMENT "${MPI_TEST_ENVIRONMENT}")
+  foreach(ranks 2 3)
+    add_test(NAME mpi_distributed_solve_${ranks}
+             COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -n ${ranks} $<TARGET_FILE:stribeck_tests> "[mpi]")
+    set_tests_properties(mpi_distributed_solve_${ranks} PROPERTIES LABELS mpi TIMEOUT 120
+                         ENVIRONMENT "${MPI_TEST_ENVIRONMENT}")
+  endforeach()
 endif()
 
 # A libFuzzer harness for the TOML scene reader (docs/input-guarantees.md), built from the reader's own

@@ -8,21 +8,13 @@ mkdir -p "$work"
 
 "$stribeck" run "$scene" --no-progress --set output.directory="$work/serial" >"$work/serial.log" 2>&1 ||
   { cat "$work/serial.log"; echo "FAIL: the serial run failed"; exit 1; }
-# One output directory per rank: until run_scene writes on rank 0 only, ranks would clobber each other.
+# One output directory per rank, so that a rank that wrongly writes cannot hide behind rank 0's files.
 "$mpiexec" --allow-run-as-root --oversubscribe -n 2 \
   sh -c 'exec "$0" run "$1" --no-progress --set output.directory="$2/mpi-rank$OMPI_COMM_WORLD_RANK"' \
   "$stribeck" "$scene" "$work" >"$work/mpi.log" 2>&1 ||
   { cat "$work/mpi.log"; echo "FAIL: the 2-rank run failed"; exit 1; }
 
-field() {  # field FILE KEY...: one value of a JSON file
-  file=$1
-  shift
-  if command -v jq >/dev/null 2>&1; then jq -r 'getpath($ARGS.positional)' "$file" --args "$@"
-  else python3 -c 'import json, sys
-d = json.load(open(sys.argv[1]))
-for k in sys.argv[2:]: d = d[k]
-print(repr(d) if isinstance(d, float) else d)' "$file" "$@"; fi
-}
+. "$(dirname "$0")/json_field.sh"
 serial=$(field "$work/serial/summary.json" averages eta_r/total mean)
 mpi=$(field "$work/mpi-rank0/summary.json" averages eta_r/total mean)
 solver=$(field "$work/mpi-rank0/summary.json" solver)
