@@ -129,6 +129,8 @@ class InteractionSections {
 // (engine/solver_factory.hpp, docs/model.md §7.3).
 enum class SolverBackend { automatic, cholmod, petsc };
 enum class Ordering { amd, metis };
+// How the ranks of an MPI run share the assembly (docs/model.md §7.3.2).
+enum class AssemblyMode { automatic, replicated };
 
 struct SolverSection {
   SolverBackend backend = SolverBackend::automatic;
@@ -152,6 +154,9 @@ struct SolverSection {
   double rtol = 1e-8;              // on |b - A x| / |b|; must not exceed residual_limit
   int reuse_preconditioner = 0;    // keep a preconditioner for this many further solves; 0 = rebuild every solve
   std::string petsc_options;       // PETSc options text, e.g. "-ksp_monitor -pc_factor_levels 1"
+  // Under mpirun: "auto" distributes the assembly where the scheme allows it, "replicated" has every rank
+  // assemble everything (bitwise the serial run's system; the mode of 0.1.0).
+  AssemblyMode assembly = AssemblyMode::automatic;
 };
 
 struct NeighbourSection {

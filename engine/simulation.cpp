@@ -66,6 +66,7 @@ Simulation::Simulation(const Scene& scene, const Configuration& configuration)
 // whole system outside the solver (the consistent step's merit, the line search's exact residual, GMRES on the
 // sliding coupling, the error controller's filter, the explicit stability limit).
 std::string Simulation::replicated_reason() const {
+  if (scene_.solver.assembly == AssemblyMode::replicated) return "solver.assembly = \"replicated\"";
   if (scene_.time.scheme != Scheme::implicit) return "time.scheme = \"explicit\"";
   if (consistent()) return "time.contact_step = \"consistent\"";
   if (scene_.time.sliding == SlidingScheme::implicit_normal_force) return "time.sliding = \"implicit\"";

@@ -744,6 +744,7 @@ Schema<SolverSection> solver_schema() {
       real("rtol", &V::rtol, between(0, true, 1, true)),
       integer("reuse_preconditioner", &V::reuse_preconditioner, 0),
       text("petsc_options", &V::petsc_options, false),
+      choice("assembly", &V::assembly, {{"auto", AssemblyMode::automatic}, {"replicated", AssemblyMode::replicated}}),
   };
   s.finish = [](V& v, const Context& c) {
     // Whether PETSc knows a type is for PETSc to say (when the solver is made); here only the spelling.
