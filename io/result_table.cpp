@@ -85,6 +85,9 @@ std::string result_table(const nlohmann::json& summary) {
     wall = text;
   }
   row("wall time", wall);
+  // Only an MPI run says how its ranks shared the work (docs/model.md §7.3.2).
+  if (summary.contains("assembly") && summary["assembly"].is_string() && summary["assembly"] != "serial")
+    row("ranks", summary["assembly"].get<std::string>());
   row("steps per strain", number(summary, "steps_per_unit_strain", "%.0f"));
   // The averaging window's own cost, the figure to compare between codes (docs/compatibility.md).
   const auto window = summary.find("steady_window");
