@@ -79,6 +79,10 @@ bool supports_true_norm(const std::string& ksp) {
   return false;
 }
 
+bool uses_block_format(const std::string& pc) {
+  return pc == PCPBJACOBI || pc == PCJACOBI || pc == PCNONE;
+}
+
 std::string format_rtol(double rtol) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", rtol);
@@ -103,7 +107,9 @@ struct PetscSolver::Impl {
   PetscInt bs = 1, row0 = 0, row1 = 0;
   std::vector<PetscInt> row_ptr, cols;  // our rows, both triangles, sorted, global column numbers
   std::vector<int> source;              // for each entry of cols: its index in SymmetricCsc::values
-  std::vector<PetscScalar> row_values;  // one row's values for MatSetValues
+  std::vector<PetscScalar> row_values;  // one row's values for MatSetValues (a block row's for MatSetValuesBlocked)
+  bool blocked = false;                 // BAIJ or SBAIJ with whole 6 × 6 blocks: values go in by block row
+  std::vector<PetscInt> block_cols;
   // AIJ is given our rows as they are, so values are written straight into its arrays: MatSetValues'
   // per-entry search was a third of an ICC solve. The walk that built cols finds every entry's place again
   // from where each row starts in the diagonal (our columns) and off-diagonal part, so cols goes once AIJ has
@@ -152,6 +158,23 @@ struct PetscSolver::Impl {
   void keep_row_starts_only();  // after the layout check, for direct writes
   void set_rigid_body_null_space();
   bool same_layout() const;
+  // Every block row's six rows have the same columns, in whole blocks (MatSetValuesBlocked's layout).
+  bool whole_blocks() const {
+    const PetscInt local = row1 - row0;
+    for (PetscInt i = 0; i < local; i += 6) {
+      const PetscInt length = row_ptr[i + 1] - row_ptr[i];
+      if (length % 6 != 0) return false;
+      for (PetscInt r = 1; r < 6; ++r) {
+        if (row_ptr[i + r + 1] - row_ptr[i + r] != length) return false;
+        if (!std::equal(cols.begin() + row_ptr[i], cols.begin() + row_ptr[i] + length, cols.begin() + row_ptr[i + r]))
+          return false;
+      }
+      for (PetscInt k = 0; k < length; k += 6)
+        for (PetscInt m = 0; m < 6; ++m)
+          if (cols[row_ptr[i] + k + m] != cols[row_ptr[i] + k] - cols[row_ptr[i] + k] % 6 + m) return false;
+    }
+    return true;
+  }
 };
 
 void PetscSolver::Impl::fill_options_database() {
@@ -169,6 +192,12 @@ void PetscSolver::Impl::fill_options_database() {
   const PetscErrorCode code = PetscOptionsInsertString(db, global);
   PetscFree(global);
   check(code, "copying the command-line options");
+  // PCs that need nothing but the matrix's products and its diagonal blocks get the block format: 6 × 6 blocks
+  // store one column index per block instead of one per entry, and CG's product, the cost of a step, ran 2.5×
+  // faster at N = 10⁵ with the same iterates (docs/scaling.md §5). ICC, GAMG, hypre and the factorizations keep AIJ.
+  const std::string chosen_pc = option("-pc_type");
+  if (!has_option("-mat_type") && uses_block_format(chosen_pc.empty() ? pc_type : chosen_pc))
+    check(PetscOptionsSetValue(db, "-mat_type", MATBAIJ), "default -mat_type");
 }
 
 void PetscSolver::Impl::configure_ksp() {
@@ -228,6 +257,8 @@ void PetscSolver::Impl::configure_ksp() {
   }
   description = std::string("petsc ") + ksp_final + "+" + pc_text + " rtol=" + format_rtol(options.rtol);
   if (options.reuse_preconditioner > 0) description += " reuse=" + std::to_string(options.reuse_preconditioner);
+  const std::string mat_type = option("-mat_type");
+  if (!mat_type.empty() && mat_type != MATAIJ) description += " mat=" + mat_type;
   if (size > 1) description += " ranks=" + std::to_string(size);
   if (matrix) check(KSPSetOperators(ksp, matrix, matrix), "KSPSetOperators");
 }
@@ -395,6 +426,17 @@ void PetscSolver::Impl::build_matrix(const SymmetricCsc& A) {
     check(MatSeqSBAIJSetPreallocation(matrix, bs, 0, d_upper.data()), "preallocation");
     check(MatMPISBAIJSetPreallocation(matrix, bs, 0, d_upper.data(), 0, o_upper.data()), "preallocation");
   }
+  PetscBool block_type = PETSC_FALSE;
+  PetscObjectTypeCompareAny(reinterpret_cast<PetscObject>(matrix), &block_type, MATSEQBAIJ, MATMPIBAIJ, MATSEQSBAIJ,
+                            MATMPISBAIJ, "");
+  blocked = block_type && bs == 6 && whole_blocks();
+  if (blocked) {
+    PetscInt longest = 0;
+    for (PetscInt i = 0; i + 1 < static_cast<PetscInt>(row_ptr.size()); ++i)
+      longest = std::max(longest, row_ptr[i + 1] - row_ptr[i]);
+    row_values.resize(6 * longest);
+    block_cols.resize(longest / 6 + 1);
+  }
   PetscBool sbaij = PETSC_FALSE;
   PetscObjectTypeCompareAny(reinterpret_cast<PetscObject>(matrix), &sbaij, MATSEQSBAIJ, MATMPISBAIJ, "");
   if (sbaij) check(MatSetOption(matrix, MAT_IGNORE_LOWER_TRIANGULAR, PETSC_TRUE), "MatSetOption");
@@ -490,6 +532,18 @@ void PetscSolver::Impl::insert_values(const SymmetricCsc& A) {
       }
     if (off) check(MatSeqAIJRestoreArray(off, &o), "MatSeqAIJRestoreArray");
     check(MatSeqAIJRestoreArray(diag, &d), "MatSeqAIJRestoreArray");
+  } else if (blocked) {
+    // Every row of a block row has the same block columns (the pattern is one of whole 6 × 6 blocks), so the six
+    // rows' values one after another are the row-major array MatSetValuesBlocked takes.
+    const PetscInt local = row1 - row0;
+    for (PetscInt i = 0; i < local; i += 6) {
+      const PetscInt block_row = (row0 + i) / 6, length = row_ptr[i + 1] - row_ptr[i], blocks = length / 6;
+      for (PetscInt r = 0; r < 6; ++r)
+        for (PetscInt k = 0; k < length; ++k) row_values[r * length + k] = A.values[source[row_ptr[i + r] + k]];
+      for (PetscInt b = 0; b < blocks; ++b) block_cols[b] = cols[row_ptr[i] + 6 * b] / 6;
+      check(MatSetValuesBlocked(matrix, 1, &block_row, blocks, block_cols.data(), row_values.data(), INSERT_VALUES),
+            "MatSetValuesBlocked");
+    }
   } else {
     const PetscInt local = row1 - row0;
     for (PetscInt i = 0; i < local; ++i) {

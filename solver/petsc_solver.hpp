@@ -12,7 +12,8 @@
 // works, so options are spelled without a prefix (-ksp_monitor, -pc_factor_levels 1, -sub_pc_type ilu,
 // -mat_type sbaij) and two solvers in one process do not see each other's options. Our defaults:
 // bjacobi gets ICC blocks (-sub_pc_type icc); gamg gets -pc_gamg_use_sa_esteig false (see the .cpp).
-// The matrix is AIJ with block size 6 unless -mat_type says otherwise: every PC named above works on it,
+// The matrix is BAIJ (block size 6) for pbjacobi, jacobi and none, AIJ with block size 6 for every other PC,
+// unless -mat_type says otherwise: every PC named above works on AIJ,
 // while gamg needs AIJ, pbjacobi is not available for SBAIJ, and CHOLMOD takes neither BAIJ nor bs 6 SBAIJ.
 //
 // Timings: seconds_analysis is matrix and KSP (re)creation on a pattern change; seconds_factorization

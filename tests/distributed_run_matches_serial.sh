@@ -4,7 +4,8 @@
 # 1. 2 ranks against one: every final position and the mean η_r differ by no more than the same serial run
 #    differs from itself at a ten times tighter solver tolerance (times 10, plus round-off). That is "within the
 #    solver tolerance": the trajectory amplifies any change of the velocities, so the measure is what a change
-#    of the tolerance does, not a fixed number.
+#    of the tolerance does, not a fixed number. The mean η_r, a sum over steps whose changes partly cancel, can
+#    come out of the tighter run by chance almost unchanged, so it is allowed 10⁻⁸ besides.
 # 2. A 2-rank checkpoint taken after 30 steps, resumed (particles.checkpoint) on 1, 2 and 3 ranks for the other
 #    20: each ends where the uninterrupted 2-rank run does, within the same measure. A checkpoint that missed
 #    the springs another rank kept current would not.
@@ -35,9 +36,9 @@ apart() {  # apart A B: the largest difference of a coordinate between the last 
        END { printf "%.3e\n", m + 0 }' "$work/$1.txt" "$work/$2.txt"
 }
 eta() { field "$work/$1/summary.json" averages eta_r/total mean; }
-within() {  # within WHAT DIFFERENCE REFERENCE: DIFFERENCE <= 10 REFERENCE + 1e-12
-  awk -v what="$1" -v d="$2" -v r="$3" 'BEGIN {
-    ok = d + 0 <= 10 * r + 1e-12
+within() {  # within WHAT DIFFERENCE REFERENCE [FLOOR]: DIFFERENCE <= 10 REFERENCE + FLOOR (default 1e-12)
+  awk -v what="$1" -v d="$2" -v r="$3" -v floor="${4:-1e-12}" 'BEGIN {
+    ok = d + 0 <= 10 * r + floor
     printf "%s: %s: %s against %s at the tighter tolerance\n", ok ? "ok" : "FAIL", what, d, r
     exit ok ? 0 : 1 }'
 }
@@ -50,7 +51,7 @@ reference=$(apart serial serial_tight)
 eta_d=$(awk -v a="$(eta serial)" -v b="$(eta two_ranks)" 'BEGIN { d = (a - b) / a; printf "%.3e", d < 0 ? -d : d }')
 eta_r=$(awk -v a="$(eta serial)" -v b="$(eta serial_tight)" 'BEGIN { d = (a - b) / a; printf "%.3e", d < 0 ? -d : d }')
 within "2 ranks against 1, positions after 50 steps" "$(apart serial two_ranks)" "$reference"
-within "2 ranks against 1, relative mean eta_r" "$eta_d" "$eta_r"
+within "2 ranks against 1, relative mean eta_r" "$eta_d" "$eta_r" 1e-8
 
 run 2 parent --set flow.strain=0.059 --set solver.rtol=1e-12  # 30 steps
 branch="--set flow.strain=0.039 --set particles.checkpoint=\"$work/parent/checkpoint.bin\" --set solver.rtol=1e-12"

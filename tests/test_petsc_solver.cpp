@@ -174,7 +174,7 @@ TEST_CASE("PETSc describes itself by the types in use, defaults first", "[petsc]
   CHECK_THAT(PetscSolver(petsc("cholesky", 1e-6)).describe(), Contains("cg+cholesky("));
   // Options win over the names: the user's command line is the last word.
   CHECK(PetscSolver(petsc("icc", 1e-6, "-ksp_type minres -pc_type jacobi")).describe() ==
-        "petsc minres+jacobi rtol=1e-06" + ranks_text());
+        "petsc minres+jacobi rtol=1e-06 mat=baij" + ranks_text());
 }
 
 TEST_CASE("PETSc options stay with the solver they were given to", "[petsc]") {
