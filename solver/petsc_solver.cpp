@@ -109,6 +109,13 @@ struct PetscSolver::Impl {
   std::vector<int> source;              // for each entry of cols: its index in SymmetricCsc::values
   std::vector<PetscScalar> row_values;  // one row's values for MatSetValues (a block row's for MatSetValuesBlocked)
   bool blocked = false;                 // BAIJ or SBAIJ with whole 6 × 6 blocks: values go in by block row
+  bool baij = false;                    // the matrix is (MPI or Seq) BAIJ
+  // Values are written straight into the local parts' arrays, each from the CSC index in diagonal_source /
+  // off_diagonal_source (-1: a stored zero): AIJ under set_block_owners, and BAIJ.
+  bool by_source = false;
+  std::pair<Mat, Mat> local_parts() const;  // the diagonal and off-diagonal (null on one rank) sequential parts
+  void find_baij_sources();
+  void insert_blocked(const SymmetricCsc& A, const std::vector<PetscScalar>* values);
   std::vector<PetscInt> block_cols;
   // AIJ is given our rows as they are, so values are written straight into its arrays: MatSetValues'
   // per-entry search was a third of an ICC solve. The walk that built cols finds every entry's place again
@@ -430,6 +437,10 @@ void PetscSolver::Impl::build_matrix(const SymmetricCsc& A) {
   PetscObjectTypeCompareAny(reinterpret_cast<PetscObject>(matrix), &block_type, MATSEQBAIJ, MATMPIBAIJ, MATSEQSBAIJ,
                             MATMPISBAIJ, "");
   blocked = block_type && bs == 6 && whole_blocks();
+  PetscBool is_baij = PETSC_FALSE;
+  PetscObjectTypeCompareAny(reinterpret_cast<PetscObject>(matrix), &is_baij, MATSEQBAIJ, MATMPIBAIJ, "");
+  baij = is_baij;
+  by_source = false;
   if (blocked) {
     PetscInt longest = 0;
     for (PetscInt i = 0; i + 1 < static_cast<PetscInt>(row_ptr.size()); ++i)
@@ -451,8 +462,12 @@ void PetscSolver::Impl::build_matrix(const SymmetricCsc& A) {
   if (aij) {
     if (!same_layout()) throw std::runtime_error("PETSc: AIJ did not keep the rows it was given");
     direct = true;
+    by_source = partitioned();
     if (partitioned()) keep_sources_only();
     else keep_row_starts_only();
+  } else if (baij && blocked) {
+    find_baij_sources();
+    direct = by_source = true;
   }
   owners_changed = false;
 
@@ -496,18 +511,74 @@ bool PetscSolver::Impl::same_layout() const {
   return matches(diag, true) && (size == 1 || matches(off, false));
 }
 
+// Every row of a block row has the same block columns (the pattern is one of whole 6 × 6 blocks), so the six rows'
+// values one after another are the row-major array MatSetValuesBlocked takes. `values`, when given, stands for
+// A.values.
+void PetscSolver::Impl::insert_blocked(const SymmetricCsc& A, const std::vector<PetscScalar>* values) {
+  const double* from = values ? values->data() : A.values.data();
+  const PetscInt local = row1 - row0;
+  for (PetscInt i = 0; i < local; i += 6) {
+    const PetscInt block_row = (row0 + i) / 6, length = row_ptr[i + 1] - row_ptr[i], blocks = length / 6;
+    for (PetscInt r = 0; r < 6; ++r)
+      for (PetscInt k = 0; k < length; ++k) row_values[r * length + k] = from[source[row_ptr[i + r] + k]];
+    for (PetscInt b = 0; b < blocks; ++b) block_cols[b] = cols[row_ptr[i] + 6 * b] / 6;
+    check(MatSetValuesBlocked(matrix, 1, &block_row, blocks, block_cols.data(), row_values.data(), INSERT_VALUES),
+          "MatSetValuesBlocked");
+  }
+}
+
+std::pair<Mat, Mat> PetscSolver::Impl::local_parts() const {
+  Mat diag = matrix, off = nullptr;
+  if (size > 1) {
+    if (baij) check(MatMPIBAIJGetSeqBAIJ(matrix, &diag, &off, nullptr), "MatMPIBAIJGetSeqBAIJ");
+    else check(MatMPIAIJGetSeqAIJ(matrix, &diag, &off, nullptr), "MatMPIAIJGetSeqAIJ");
+  }
+  return {diag, off};
+}
+
+// Where each value BAIJ stores comes from, in BAIJ's own layout (blocks, and the order within a block): the
+// matrix is filled once with each entry's CSC index + 1 (exact in a double) and its arrays are read back. Then
+// the rows' columns and sources go, as for AIJ: 8 bytes a stored value.
+void PetscSolver::Impl::find_baij_sources() {
+  std::vector<PetscScalar> index(*std::max_element(source.begin(), source.end()) + 1);
+  for (std::size_t k = 0; k < index.size(); ++k) index[k] = static_cast<PetscScalar>(k + 1);
+  SymmetricCsc none;
+  insert_blocked(none, &index);
+  check(MatAssemblyBegin(matrix, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
+  check(MatAssemblyEnd(matrix, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
+  const auto [diag, off] = local_parts();
+  std::vector<int>* sources[2] = {&diagonal_source, &off_diagonal_source};
+  const Mat parts[2] = {diag, off};
+  for (int side = 0; side < 2; ++side) {
+    sources[side]->clear();
+    if (!parts[side]) continue;
+    MatInfo info;
+    check(MatGetInfo(parts[side], MAT_LOCAL, &info), "MatGetInfo");
+    PetscScalar* v = nullptr;
+    check(MatSeqBAIJGetArray(parts[side], &v), "MatSeqBAIJGetArray");
+    sources[side]->resize(static_cast<std::size_t>(info.nz_used));
+    for (std::size_t k = 0; k < sources[side]->size(); ++k) (*sources[side])[k] = static_cast<int>(v[k]) - 1;
+    check(MatSeqBAIJRestoreArray(parts[side], &v), "MatSeqBAIJRestoreArray");
+  }
+  std::vector<PetscInt>().swap(cols);
+  std::vector<int>().swap(source);
+  std::vector<PetscScalar>().swap(row_values);
+  std::vector<PetscInt>().swap(block_cols);
+}
+
 void PetscSolver::Impl::insert_values(const SymmetricCsc& A) {
-  if (direct && partitioned()) {
-    Mat diag = matrix, off = nullptr;
-    if (size > 1) check(MatMPIAIJGetSeqAIJ(matrix, &diag, &off, nullptr), "MatMPIAIJGetSeqAIJ");
-    PetscScalar *d = nullptr, *o = nullptr;
-    check(MatSeqAIJGetArray(diag, &d), "MatSeqAIJGetArray");
-    for (std::size_t k = 0; k < diagonal_source.size(); ++k) d[k] = A.values[diagonal_source[k]];
-    check(MatSeqAIJRestoreArray(diag, &d), "MatSeqAIJRestoreArray");
-    if (off) {
-      check(MatSeqAIJGetArray(off, &o), "MatSeqAIJGetArray");
-      for (std::size_t k = 0; k < off_diagonal_source.size(); ++k) o[k] = A.values[off_diagonal_source[k]];
-      check(MatSeqAIJRestoreArray(off, &o), "MatSeqAIJRestoreArray");
+  if (by_source) {
+    const auto [diag, off] = local_parts();
+    const std::vector<int>* sources[2] = {&diagonal_source, &off_diagonal_source};
+    const Mat parts[2] = {diag, off};
+    for (int side = 0; side < 2; ++side) {
+      if (!parts[side]) continue;
+      PetscScalar* v = nullptr;
+      check(baij ? MatSeqBAIJGetArray(parts[side], &v) : MatSeqAIJGetArray(parts[side], &v), "getting the values");
+      const std::vector<int>& from = *sources[side];
+      for (std::size_t k = 0; k < from.size(); ++k) v[k] = from[k] >= 0 ? A.values[from[k]] : 0.0;
+      check(baij ? MatSeqBAIJRestoreArray(parts[side], &v) : MatSeqAIJRestoreArray(parts[side], &v),
+            "restoring the values");
     }
   } else if (direct) {
     Mat diag = matrix, off = nullptr;
@@ -533,17 +604,7 @@ void PetscSolver::Impl::insert_values(const SymmetricCsc& A) {
     if (off) check(MatSeqAIJRestoreArray(off, &o), "MatSeqAIJRestoreArray");
     check(MatSeqAIJRestoreArray(diag, &d), "MatSeqAIJRestoreArray");
   } else if (blocked) {
-    // Every row of a block row has the same block columns (the pattern is one of whole 6 × 6 blocks), so the six
-    // rows' values one after another are the row-major array MatSetValuesBlocked takes.
-    const PetscInt local = row1 - row0;
-    for (PetscInt i = 0; i < local; i += 6) {
-      const PetscInt block_row = (row0 + i) / 6, length = row_ptr[i + 1] - row_ptr[i], blocks = length / 6;
-      for (PetscInt r = 0; r < 6; ++r)
-        for (PetscInt k = 0; k < length; ++k) row_values[r * length + k] = A.values[source[row_ptr[i + r] + k]];
-      for (PetscInt b = 0; b < blocks; ++b) block_cols[b] = cols[row_ptr[i] + 6 * b] / 6;
-      check(MatSetValuesBlocked(matrix, 1, &block_row, blocks, block_cols.data(), row_values.data(), INSERT_VALUES),
-            "MatSetValuesBlocked");
-    }
+    insert_blocked(A, nullptr);
   } else {
     const PetscInt local = row1 - row0;
     for (PetscInt i = 0; i < local; ++i) {
