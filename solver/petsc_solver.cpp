@@ -115,7 +115,7 @@ struct PetscSolver::Impl {
   bool by_source = false;
   std::pair<Mat, Mat> local_parts() const;  // the diagonal and off-diagonal (null on one rank) sequential parts
   void find_baij_sources();
-  void insert_blocked(const SymmetricCsc& A, const std::vector<PetscScalar>* values);
+  void insert_blocked(const SymmetricCsc* A);
   std::vector<PetscInt> block_cols;
   // AIJ is given our rows as they are, so values are written straight into its arrays: MatSetValues'
   // per-entry search was a third of an ICC solve. The walk that built cols finds every entry's place again
@@ -512,15 +512,17 @@ bool PetscSolver::Impl::same_layout() const {
 }
 
 // Every row of a block row has the same block columns (the pattern is one of whole 6 × 6 blocks), so the six rows'
-// values one after another are the row-major array MatSetValuesBlocked takes. `values`, when given, stands for
-// A.values.
-void PetscSolver::Impl::insert_blocked(const SymmetricCsc& A, const std::vector<PetscScalar>* values) {
-  const double* from = values ? values->data() : A.values.data();
+// values one after another are the row-major array MatSetValuesBlocked takes. Without A, each entry's value is
+// its CSC index + 1 (find_baij_sources).
+void PetscSolver::Impl::insert_blocked(const SymmetricCsc* A) {
   const PetscInt local = row1 - row0;
   for (PetscInt i = 0; i < local; i += 6) {
     const PetscInt block_row = (row0 + i) / 6, length = row_ptr[i + 1] - row_ptr[i], blocks = length / 6;
     for (PetscInt r = 0; r < 6; ++r)
-      for (PetscInt k = 0; k < length; ++k) row_values[r * length + k] = from[source[row_ptr[i + r] + k]];
+      for (PetscInt k = 0; k < length; ++k) {
+        const int from = source[row_ptr[i + r] + k];
+        row_values[r * length + k] = A ? A->values[from] : static_cast<PetscScalar>(from + 1);
+      }
     for (PetscInt b = 0; b < blocks; ++b) block_cols[b] = cols[row_ptr[i] + 6 * b] / 6;
     check(MatSetValuesBlocked(matrix, 1, &block_row, blocks, block_cols.data(), row_values.data(), INSERT_VALUES),
           "MatSetValuesBlocked");
@@ -538,14 +540,16 @@ std::pair<Mat, Mat> PetscSolver::Impl::local_parts() const {
 
 // Where each value BAIJ stores comes from, in BAIJ's own layout (blocks, and the order within a block): the
 // matrix is filled once with each entry's CSC index + 1 (exact in a double) and its arrays are read back. Then
-// the rows' columns and sources go, as for AIJ: 8 bytes a stored value.
+// the rows' columns and sources go: besides its value, 4 bytes a stored value.
 void PetscSolver::Impl::find_baij_sources() {
-  std::vector<PetscScalar> index(*std::max_element(source.begin(), source.end()) + 1);
-  for (std::size_t k = 0; k < index.size(); ++k) index[k] = static_cast<PetscScalar>(k + 1);
-  SymmetricCsc none;
-  insert_blocked(none, &index);
+  insert_blocked(nullptr);
   check(MatAssemblyBegin(matrix, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
   check(MatAssemblyEnd(matrix, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
+  // Gone before the sources are made, so that the peak of a rebuild holds one of the two.
+  std::vector<PetscInt>().swap(cols);
+  std::vector<int>().swap(source);
+  std::vector<PetscScalar>().swap(row_values);
+  std::vector<PetscInt>().swap(block_cols);
   const auto [diag, off] = local_parts();
   std::vector<int>* sources[2] = {&diagonal_source, &off_diagonal_source};
   const Mat parts[2] = {diag, off};
@@ -560,10 +564,6 @@ void PetscSolver::Impl::find_baij_sources() {
     for (std::size_t k = 0; k < sources[side]->size(); ++k) (*sources[side])[k] = static_cast<int>(v[k]) - 1;
     check(MatSeqBAIJRestoreArray(parts[side], &v), "MatSeqBAIJRestoreArray");
   }
-  std::vector<PetscInt>().swap(cols);
-  std::vector<int>().swap(source);
-  std::vector<PetscScalar>().swap(row_values);
-  std::vector<PetscInt>().swap(block_cols);
 }
 
 void PetscSolver::Impl::insert_values(const SymmetricCsc& A) {
@@ -604,7 +604,7 @@ void PetscSolver::Impl::insert_values(const SymmetricCsc& A) {
     if (off) check(MatSeqAIJRestoreArray(off, &o), "MatSeqAIJRestoreArray");
     check(MatSeqAIJRestoreArray(diag, &d), "MatSeqAIJRestoreArray");
   } else if (blocked) {
-    insert_blocked(A, nullptr);
+    insert_blocked(&A);
   } else {
     const PetscInt local = row1 - row0;
     for (PetscInt i = 0; i < local; ++i) {
