@@ -36,10 +36,10 @@ std::unique_ptr<LinearSolver> make_petsc(const SolverSection& s) {
 }  // namespace
 
 double break_even_iterations(long particles) {
-  // CG + pbjacobi to rtol 1e-8 cost 0.049 ms per iteration at N = 313 and 0.31 ms at N = 2002, a supernodal
-  // factorization and solve 9.9 and 364 ms (docs/performance.md §3): level at 202 and 1165 iterations, N^0.94
-  // between them.
-  return 202.0 * std::pow(static_cast<double>(particles) / 313.0, 0.94);
+  // CG + pbjacobi to rtol 1e-8 on the block format cost 0.0281 ms per iteration at N = 313 and 0.197 ms at
+  // N = 2002, a supernodal factorization and solve 8.53 and 313 ms (docs/performance.md §3): level at 304 and
+  // 1592 iterations, N^0.89 between them.
+  return 304.0 * std::pow(static_cast<double>(particles) / 313.0, 0.89);
 }
 
 bool auto_prefers_iterative(const SolverSection& s, long particles) {

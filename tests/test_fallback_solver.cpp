@@ -117,9 +117,9 @@ TEST_CASE("auto: the iterative path from 300 particles, its break-even count fro
 #endif
   s.backend = SolverBackend::cholmod;
   CHECK_FALSE(auto_prefers_iterative(s, 100000));
-  // 202 iterations at N = 313 and 1165 at N = 2002 cost one factorization and solve (docs/performance.md §3).
-  CHECK(break_even_iterations(313) == Approx(202));
-  CHECK(break_even_iterations(2002) == Approx(1165).epsilon(0.01));
+  // 304 iterations at N = 313 and 1592 at N = 2002 cost one factorization and solve (docs/performance.md §3).
+  CHECK(break_even_iterations(313) == Approx(304));
+  CHECK(break_even_iterations(2002) == Approx(1592).epsilon(0.01));
   // The planned particle count: the count, or φV over the mean volume of the species.
   ParticlesSection p;
   p.count = 500;
