@@ -96,7 +96,7 @@ struct PetscSolver::Impl {
   PetscOptions db = nullptr;
   KSP ksp = nullptr;
   Mat matrix = nullptr;
-  Vec x = nullptr, b = nullptr, x_all = nullptr;
+  Vec x = nullptr, b = nullptr, x_all = nullptr, residual = nullptr;
   VecScatter gather = nullptr;
   std::string pc_type;  // what we ask PCSetType for: options.pc, or its parallel stand-in
   std::string description;
@@ -273,6 +273,7 @@ void PetscSolver::Impl::configure_ksp() {
 void PetscSolver::Impl::destroy_matrix() {
   if (gather) VecScatterDestroy(&gather);
   if (x_all) VecDestroy(&x_all);
+  if (residual) VecDestroy(&residual);
   if (x) VecDestroy(&x);
   if (b) VecDestroy(&b);
   if (matrix) MatDestroy(&matrix);
@@ -732,14 +733,13 @@ void PetscSolver::Impl::copy_in(const double* from, Vec to) const {
 
 // |b - A x| / |b| over every rank's rows, from the PETSc matrix: under distributed assembly no rank holds the rest.
 double PetscSolver::Impl::global_residual(double& b_norm) {
-  Vec r = nullptr;
-  check(VecDuplicate(b, &r), "VecDuplicate");
+  if (!residual) check(VecDuplicate(b, &residual), "VecDuplicate");  // kept with the matrix: no vector per solve
+  Vec r = residual;
   check(MatMult(matrix, x, r), "MatMult");
   check(VecAYPX(r, -1.0, b), "VecAYPX");
   PetscReal rn = 0, bn = 0;
   check(VecNorm(r, NORM_2, &rn), "VecNorm");
   check(VecNorm(b, NORM_2, &bn), "VecNorm");
-  VecDestroy(&r);
   b_norm = bn;
   return bn > 0 ? rn / bn : (rn > 0 ? 1.0 : 0.0);
 }
