@@ -51,8 +51,10 @@ struct Outcome {
   std::string output;  // stdout and stderr
 };
 
+// The output goes to a file of this process's own outside the source tree: a scan file under tests/data must not
+// get a log beside it.
 Outcome scan(const fs::path& file, const std::string& args = "") {
-  const fs::path log = file.parent_path() / "scan.log";
+  const fs::path log = fs::temp_directory_path() / ("stribeck-test-scan-" + std::to_string(getpid()) + ".log");
   const std::string cmd = "'" + kBinary + "' scan '" + file.string() + "' " + args + " > '" + log.string() + "' 2>&1";
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file(log)};
