@@ -77,11 +77,6 @@ std::string Simulation::replicated_reason() const {
   return "";
 }
 
-long Simulation::own_particles() const {
-  if (!distributed_) return static_cast<long>(x_.size());
-  return static_cast<long>(std::count(owner_.begin(), owner_.end(), rank_));
-}
-
 // Slabs of equal count across z for the particles where they are now: rebalanced at every rebuild of the pair
 // list, so that migration in z never leaves a rank more than the skin's worth of particles out of its slab.
 void Simulation::partition() {
@@ -89,7 +84,6 @@ void Simulation::partition() {
   owner_ = slab_partition(x_, ranks_);
   solver_->set_block_owners(owner_);
   PairScope scope = pair_scope(neighbours_->pairs(), owner_, rank_);
-  evaluated_pairs_ = scope.evaluated_pairs;
   assembler_->set_scope(std::move(scope.evaluated), std::move(scope.counted));
 }
 

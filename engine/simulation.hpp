@@ -102,10 +102,6 @@ class Simulation {
   // How the ranks share the assembly (docs/model.md §7.3.2): "serial", "distributed over K ranks" or
   // "replicated on K ranks: <why>".
   const std::string& assembly_mode() const { return assembly_mode_; }
-  bool distributed() const { return distributed_; }
-  // Under distributed assembly: the particles (and pairs evaluated) of this rank.
-  long own_particles() const;
-  long evaluated_pairs() const { return evaluated_pairs_; }
   // Every pair's history brought to every rank, collectively (a no-op unless distributed): before the pair list
   // or the slabs change, and before save().
   void share_pair_histories();
@@ -204,7 +200,6 @@ class Simulation {
   int rank_ = 0, ranks_ = 1;
   std::string assembly_mode_ = "serial";
   std::vector<int> owner_;  // each particle's rank under distributed assembly
-  long evaluated_pairs_ = 0;
   std::vector<Vec3> step_displacement_;  // move()'s non-affine displacements, kept so a step allocates nothing
 };
 

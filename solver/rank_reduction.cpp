@@ -28,11 +28,6 @@ void sum_over_ranks(double* values, int count) {
 
 void sum_over_ranks(std::vector<double>& values) { sum_over_ranks(values.data(), static_cast<int>(values.size())); }
 
-double sum_over_ranks(double value) {
-  sum_over_ranks(&value, 1);
-  return value;
-}
-
 long sum_over_ranks(long value) {
 #ifdef STRIBECK_HAVE_PETSC
   if (several_ranks()) MPI_Allreduce(MPI_IN_PLACE, &value, 1, MPI_LONG, MPI_SUM, PETSC_COMM_WORLD);

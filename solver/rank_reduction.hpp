@@ -10,7 +10,6 @@ namespace stribeck {
 // In place: each element becomes its sum (or maximum) over the ranks.
 void sum_over_ranks(std::vector<double>& values);
 void sum_over_ranks(double* values, int count);
-double sum_over_ranks(double value);
 long sum_over_ranks(long value);
 double max_over_ranks(double value);
 void max_over_ranks(std::vector<long>& values);
