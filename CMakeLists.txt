@@ -159,7 +159,7 @@ if(STRIBECK_FUZZ)
   # The physics sources too: the interaction sections are their registrations.
   file(GLOB FUZZ_PHYSICS_SOURCES CONFIGURE_DEPENDS physics/*.cpp)
   add_executable(stribeck_fuzz_scene_reader tests/fuzz/fuzz_scene_reader.cpp io/scene_reader.cpp io/toml_text.cpp
-                 io/toml_numbers.cpp io/user_path.cpp io/configuration_file.cpp io/configuration_checks.cpp
+                 io/toml_numbers.cpp io/toml_parse.cpp io/user_path.cpp io/configuration_file.cpp io/configuration_checks.cpp
                  core/binary_archive.cpp geometry/lees_edwards_box.cpp ${FUZZ_PHYSICS_SOURCES})
   target_include_directories(stribeck_fuzz_scene_reader PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(stribeck_fuzz_scene_reader PRIVATE Eigen3::Eigen ZLIB::ZLIB)

@@ -17,6 +17,7 @@
 #include "io/scene_reader.hpp"
 #include "io/slurm_section.hpp"
 #include "io/toml_numbers.hpp"
+#include "io/toml_parse.hpp"
 #include "io/user_path.hpp"
 
 namespace stribeck {
@@ -262,8 +263,7 @@ std::string trimmed(const std::string& s) {
 std::string command_line_path(const std::string& text) {
   std::string path = text;
   try {
-    std::istringstream in("v = " + text);
-    const Value doc = toml::parse(in, "--set");
+    const Value doc = parse_toml("v = " + text, "--set");
     if (doc.as_table().count("v") && doc.as_table().at("v").is_string()) path = doc.as_table().at("v").as_string().str;
   } catch (const std::exception&) {
     // not a TOML value: the text is the path
@@ -290,8 +290,9 @@ ScanFile parse_scan(const std::string& toml_text_in, const std::string& source, 
   Reader r(source);
   Value root;
   try {
-    std::istringstream in(toml_text_in);
-    root = toml::parse(in, source);
+    root = parse_toml(toml_text_in, source);
+  } catch (const TomlLiteralError& e) {  // names the source and line already
+    throw ScanError(e.what());
   } catch (const std::exception& e) {  // toml::syntax_error, with line and column
     throw ScanError(source + ": TOML syntax error: " + e.what());
   }

@@ -13,6 +13,7 @@
 #include "physics/interaction_registry.hpp"
 #include "io/configuration_file.hpp"
 #include "io/toml_numbers.hpp"
+#include "io/toml_parse.hpp"
 #include "io/user_path.hpp"
 
 #include <algorithm>
@@ -857,8 +858,7 @@ bool is_bare_key(const std::string& s) {
 // is meant as a string. For string keys the text is taken verbatim (output.directory=2024 is a name).
 Value override_value(const std::string& text, bool takes_text) {
   try {
-    std::istringstream in("v = " + text);
-    const Value doc = toml::parse(in, "override");
+    const Value doc = parse_toml("v = " + text, "override");
     const auto& t = doc.as_table();
     if (t.size() == 1 && t.count("v") != 0) {
       const Value& v = t.at("v");
@@ -880,7 +880,11 @@ void apply_overrides(Value& root, const std::vector<std::string>& overrides, Con
       c.fail("override '" + o + "': expected section.key=value, e.g. flow.shear_rate=0.5");
     const std::string section = key.substr(0, dot), name = key.substr(dot + 1);
     const Section* known = find_section(section);
-    const Value value = override_value(trim(o.substr(eq + 1)), known && known->takes_text(name));
+    const std::string text = trim(o.substr(eq + 1));
+    if (!overlong_binary_literal(text).empty())
+      c.fail("override '" + o + "': " + key + ": a binary integer of more than " + std::to_string(kMaxBinaryDigits) +
+             " digits is not read (the TOML parser overflows on it); write the value in decimal");
+    const Value value = override_value(text, known && known->takes_text(name));
 
     auto& top = root.as_table();
     auto it = top.find(section);
@@ -976,8 +980,9 @@ Scene parse(const std::string& toml_text, const std::string& source, const std::
             bool check_files) {
   Value root;
   try {
-    std::istringstream in(toml_text);
-    root = toml::parse(in, source);
+    root = parse_toml(toml_text, source);
+  } catch (const TomlLiteralError& e) {  // names the source and line already
+    throw SceneError(e.what());
   } catch (const std::exception& e) {  // toml::syntax_error, with line and column
     throw SceneError(source + ": TOML syntax error: " + e.what());
   }

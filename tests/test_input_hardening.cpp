@@ -28,6 +28,7 @@
 #include "io/configuration_file.hpp"
 #include "io/scan_file.hpp"
 #include "io/scene_reader.hpp"
+#include "io/toml_parse.hpp"
 
 namespace fs = std::filesystem;
 using namespace stribeck;
@@ -239,6 +240,26 @@ TEST_CASE("numbers that do not fit their type are refused naming the key, not cl
     CHECK_THAT(error_of<ScanError>([&] { parse_scan(scan, kSource + "/tests/data/scans/huge.toml"); }),
                Contains("huge.toml") && Contains("flow.shear_rate") && Contains(kHuge));
   }
+}
+
+TEST_CASE("binary integers too long for the TOML parser are refused from their text, before it reads them", "[input]") {
+  // toml11 doubles a signed place value per 0b digit, which overflows from the 63rd digit on (undefined
+  // behaviour, found by the sanitizer build's fuzz test); the reader must refuse such a literal unread.
+  const std::string ones63 = "0b" + std::string(63, '1');
+  CHECK_THAT(scene_error([&] { parse_scene("[particles]\ncount = 10\nseed = " + ones63 + "\n", "bin.toml"); }),
+             Contains("bin.toml") && Contains("line 3") && Contains("binary integer"));
+  CHECK_THAT(scene_error([&] { read_scene(kGoodScene, {"particles.seed=" + ones63}); }),
+             Contains("particles.seed") && Contains("binary integer"));
+  const std::string scan =
+      "base = \"../good_scene.toml\"\noutput = \"runs/x\"\n[grid]\n\"particles.seed\" = [1, " + ones63 + "]\n";
+  CHECK_THAT(error_of<ScanError>([&] { parse_scan(scan, kSource + "/tests/data/scans/bin.toml"); }),
+             Contains("bin.toml") && Contains("line 4") && Contains("binary integer"));
+  // 62 digits are read, underscores do not count, and the same text in a string or a comment is no literal.
+  CHECK(parse_scene("[particles]\ncount = 10\nseed = 0b" + std::string(62, '1') + "\n", "b62.toml").particles.seed ==
+        (std::uint64_t(1) << 62) - 1);
+  CHECK(overlong_binary_literal("a = 0b" + std::string(31, '1') + "_" + std::string(31, '0')) == "");
+  CHECK(overlong_binary_literal("s = \"" + ones63 + "\" # " + ones63 + "\nt = '''\n" + ones63 + "'''\n") == "");
+  CHECK(overlong_binary_literal("s = \"\\\"\"\nx = [\n 1,\n" + ones63 + "]") == "line 4: " + ones63);
 }
 
 TEST_CASE("control characters in paths are refused naming the key", "[input]") {
