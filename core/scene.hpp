@@ -132,12 +132,20 @@ enum class Ordering { amd, metis };
 // How the ranks of an MPI run share the assembly (docs/model.md §7.3.2).
 enum class AssemblyMode { automatic, replicated };
 
+// The iterative solve's tolerances (docs/performance.md §3.3): on paired windows of the default linearised step,
+// 1e-6 changed η_r by at most 0.3 ± 0.8 % against 1e-8 and cost 1.2x less; schemes that iterate on the solution
+// (Newton, passes, step doubling, GMRES) keep 1e-8, which their own tolerances assume.
+inline constexpr double kReferenceRtol = 1e-8;
+inline constexpr double kLinearisedStepRtol = 1e-6;
+
 struct SolverSection {
   SolverBackend backend = SolverBackend::automatic;
   Ordering ordering = Ordering::metis;  // measured faster than AMD here: 119 vs 157 ms per factorization at N = 1000
   bool supernodal = true;
   int threads = 1;                 // OpenMP and BLAS threads (1 measured fastest, docs/decisions.md)
-  double residual_limit = 1e-8;    // a solve whose relative residual exceeds this stops the run
+  // A solve whose relative residual exceeds this stops the run. The scene reader sets it, when not given, to
+  // the larger of kReferenceRtol and rtol.
+  double residual_limit = 1e-8;
   // CHOLMOD: > 0 keeps the factor across steps of one pattern as a CG preconditioner, and factorizes again
   // only when CG has not reached reuse_factor_rtol within this many iterations. 0 = factorize every solve.
   // 30: where contacts are absent CG takes ~17 iterations to 1e-12 (1.3-1.8x faster runs); a failed attempt
@@ -151,7 +159,10 @@ struct SolverSection {
   // any PCType: pbjacobi, jacobi, icc, bjacobi (ICC blocks), gamg, hypre, cholesky, ... pbjacobi: the fastest
   // measured to rtol 1e-8 (docs/performance.md §3).
   std::string pc = "pbjacobi";
-  double rtol = 1e-8;              // on |b - A x| / |b|; must not exceed residual_limit
+  // On |b - A x| / |b|; must not exceed residual_limit. The scene reader sets it, when not given, by the step:
+  // kLinearisedStepRtol for the default linearised step, kReferenceRtol where Newton iterates, passes repeat,
+  // step-doubling compares or GMRES wraps the solve (docs/performance.md §3.3).
+  double rtol = 1e-8;
   int reuse_preconditioner = 0;    // keep a preconditioner for this many further solves; 0 = rebuild every solve
   std::string petsc_options;       // PETSc options text, e.g. "-ksp_monitor -pc_factor_levels 1"
   // Under mpirun: "auto" distributes the assembly where the scheme allows it, "replicated" has every rank

@@ -758,16 +758,6 @@ Schema<SolverSection> solver_schema() {
                               (std::isalpha(static_cast<unsigned char>(options[1])) || options[1] == '-')))
       c.fail("petsc_options", toml_quote(v.petsc_options),
              "must be PETSc options, each starting with '-', e.g. \"-ksp_monitor -pc_factor_levels 1\"");
-    // The run stops on any solve whose residual exceeds residual_limit, so a looser rtol could never pass.
-    if (v.backend != SolverBackend::cholmod && v.rtol > v.residual_limit)
-      c.fail("rtol", toml_float(v.rtol),
-             "must be <= solver.residual_limit (" + shortest(v.residual_limit) + ") with solver.backend = \"" +
-                 (v.backend == SolverBackend::petsc ? "petsc" : "auto") + "\"");
-    const bool reusing = v.backend != SolverBackend::petsc && v.reuse_factor_iterations > 0;
-    if (reusing && v.reuse_factor_rtol > v.residual_limit)
-      c.fail("reuse_factor_rtol", toml_float(v.reuse_factor_rtol),
-             "must be <= solver.residual_limit (" + shortest(v.residual_limit) +
-                 ") while solver.reuse_factor_iterations > 0");
   };
   return s;
 }
@@ -931,6 +921,36 @@ void check_dashpot_step(const Scene& scene, Context& c) {
              "time.contact_step = \"linearised\")");
 }
 
+// Whether the step solves its system once per step, so that the solve's error enters only as a small force
+// error, or iterates on the solution, whose own tolerances assume a tighter solve (docs/performance.md §3.3).
+bool step_solves_once(const TimeSection& t) {
+  return t.scheme == Scheme::implicit && t.contact_step == ContactStep::linearised && t.newton_iterations == 0 &&
+         t.fixed_point_passes == 0 && t.sliding == SlidingScheme::explicit_normal_force && t.tolerance == 0;
+}
+
+// solver.rtol and solver.residual_limit when not given (core/scene.hpp), then their order. Done once the time
+// section is read, since the default tolerance depends on the step.
+void resolve_solver_tolerances(Scene& scene, const Table& top, Context& c) {
+  SolverSection& v = scene.solver;
+  const auto section = top.find("solver");
+  c.section = "solver";
+  c.given = section != top.end() ? &section->second.as_table() : nullptr;
+  const double by_step = step_solves_once(scene.time) ? kLinearisedStepRtol : kReferenceRtol;
+  if (!c.has("rtol")) v.rtol = c.has("residual_limit") ? std::min(by_step, v.residual_limit) : by_step;
+  if (!c.has("residual_limit")) v.residual_limit = std::max(kReferenceRtol, v.rtol);
+  // The run stops on any solve whose residual exceeds residual_limit, so a looser rtol could never pass.
+  if (v.backend != SolverBackend::cholmod && v.rtol > v.residual_limit)
+    c.fail("rtol", toml_float(v.rtol),
+           "must be <= solver.residual_limit (" + shortest(v.residual_limit) + ") with solver.backend = \"" +
+               (v.backend == SolverBackend::petsc ? "petsc" : "auto") + "\"");
+  const bool reusing = v.backend != SolverBackend::petsc && v.reuse_factor_iterations > 0;
+  if (reusing && v.reuse_factor_rtol > v.residual_limit)
+    c.fail("reuse_factor_rtol", toml_float(v.reuse_factor_rtol),
+           "must be <= solver.residual_limit (" + shortest(v.residual_limit) +
+               ") while solver.reuse_factor_iterations > 0");
+  c.given = nullptr;
+}
+
 Scene build(Value root, const std::string& source, const std::vector<std::string>& overrides, bool check_files) {
   Context c;
   c.source = source;
@@ -971,6 +991,7 @@ Scene build(Value root, const std::string& source, const std::vector<std::string
     auto it = top.find(s.name);
     s.read(it == top.end() ? nullptr : &it->second.as_table(), scene, c);
   }
+  resolve_solver_tolerances(scene, top, c);
   check_dashpot_step(scene, c);
   scene.resolved_toml = resolve(scene);
   return scene;

@@ -161,9 +161,37 @@ TEST_CASE("the good scene parses with the values it states", "[scene]") {
   CHECK_FALSE(s.interactions.has("vdw"));  // named with enabled = false
 }
 
+TEST_CASE("the iterative solve's tolerance follows the step unless given, and the limit follows the tolerance",
+          "[scene]") {
+  const auto solver = [](const std::string& more) {
+    return parse_scene("[particles]\ncount = 314\n" + more, "tolerances.toml").solver;
+  };
+  // The default step solves once per step: the looser tolerance (docs/performance.md §3.3).
+  CHECK(solver("").rtol == kLinearisedStepRtol);
+  CHECK(solver("").residual_limit == kLinearisedStepRtol);
+  // Schemes that iterate on the solution keep the reference tolerance.
+  for (const std::string time : {"newton_iterations = 2", "fixed_point_passes = 1", "sliding = \"implicit\"",
+                                 "tolerance = 1e-3", "contact_step = \"consistent\"", "scheme = \"explicit\""}) {
+    INFO(time);
+    const SolverSection v = solver("[time]\n" + time + "\n");
+    CHECK(v.rtol == kReferenceRtol);
+    CHECK(v.residual_limit == kReferenceRtol);
+  }
+  // A given tolerance sets the limit (never below the reference); a given limit caps the tolerance.
+  CHECK(solver("[solver]\nrtol = 1e-5\n").residual_limit == 1e-5);
+  CHECK(solver("[solver]\nrtol = 1e-12\n").residual_limit == kReferenceRtol);
+  CHECK(solver("[solver]\nresidual_limit = 1e-7\n").rtol == 1e-7);
+  CHECK(solver("[solver]\nresidual_limit = 1e-7\n[time]\nnewton_iterations = 1\n").rtol == kReferenceRtol);
+  // Both given, out of order: refused naming the key, as before.
+  CHECK_THROWS_WITH(solver("[solver]\nrtol = 1e-5\nresidual_limit = 1e-6\n"),
+                    Catch::Matchers::Contains("solver.rtol = 1e-05") &&
+                        Catch::Matchers::Contains("must be <= solver.residual_limit (1e-06)"));
+}
+
 TEST_CASE("omitted sections and keys take the documented defaults", "[scene]") {
   const Scene s = parse_scene("[particles]\ncount = 314\n", "minimal.toml");
-  const Scene d;  // the struct defaults are the documented ones (docs/scenes.md)
+  Scene d;  // the struct defaults are the documented ones (docs/scenes.md), but for the tolerances set by the step
+  d.solver.rtol = d.solver.residual_limit = kLinearisedStepRtol;
   CHECK(s.particles.count == 314);
   CHECK(s.particles.box == std::array<double, 3>{0, 0, 0});
   CHECK(same(s.flow, d.flow));
