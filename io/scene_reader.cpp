@@ -872,8 +872,7 @@ void apply_overrides(Value& root, const std::vector<std::string>& overrides, Con
     const Section* known = find_section(section);
     const std::string text = trim(o.substr(eq + 1));
     if (!overlong_binary_literal(text).empty())
-      c.fail("override '" + o + "': " + key + ": a binary integer of more than " + std::to_string(kMaxBinaryDigits) +
-             " digits is not read (the TOML parser overflows on it); write the value in decimal");
+      c.fail("override '" + o + "': " + key + ": " + overlong_binary_reason());
     const Value value = override_value(text, known && known->takes_text(name));
 
     auto& top = root.as_table();

@@ -63,11 +63,14 @@ std::string overlong_binary_literal(const std::string& text) {
   return "";
 }
 
+std::string overlong_binary_reason() {
+  return "a binary integer of more than " + std::to_string(kMaxBinaryDigits) +
+         " digits is not read (the TOML parser overflows on it); write the value in decimal";
+}
+
 toml::value parse_toml(const std::string& text, const std::string& source) {
   if (const std::string found = overlong_binary_literal(text); !found.empty())
-    throw TomlLiteralError(source + ": " + found + ": a binary integer of more than " +
-                           std::to_string(kMaxBinaryDigits) +
-                           " digits is not read (the TOML parser overflows on it); write the value in decimal");
+    throw TomlLiteralError(source + ": " + found + ": " + overlong_binary_reason());
   std::istringstream in(text);
   return toml::parse(in, source);
 }

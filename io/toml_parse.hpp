@@ -21,6 +21,9 @@ struct TomlLiteralError : std::runtime_error {
 inline constexpr int kMaxBinaryDigits = 62;
 std::string overlong_binary_literal(const std::string& text);
 
+// Why such a literal is refused, for the messages that name it.
+std::string overlong_binary_reason();
+
 // toml::parse of `text`, after refusing overlong binary literals (TomlLiteralError); toml11's own syntax
 // errors pass through unchanged.
 toml::value parse_toml(const std::string& text, const std::string& source);
