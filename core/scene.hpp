@@ -133,8 +133,9 @@ enum class Ordering { amd, metis };
 enum class AssemblyMode { automatic, replicated };
 
 // The iterative solve's tolerances (docs/performance.md §3.3): on paired windows of the default linearised step,
-// 1e-6 changed η_r by at most 0.3 ± 0.8 % against 1e-8 and cost 1.2x less; schemes that iterate on the solution
-// (Newton, passes, step doubling, GMRES) keep 1e-8, which their own tolerances assume.
+// 1e-6 moved η_r by at most 0.8 % (within 0.8-1.3 % paired errors) against 1e-8 and cost 1.2-1.3x less;
+// schemes that iterate on the solution (Newton, passes, step doubling, GMRES) keep 1e-8, which their own
+// tolerances assume.
 inline constexpr double kReferenceRtol = 1e-8;
 inline constexpr double kLinearisedStepRtol = 1e-6;
 
