@@ -95,6 +95,11 @@ struct TimeSection {
   // Consistent step: take Newton's full step up to three times in a row where the merit rises, returning to the
   // best iterate if it has not fallen by then (docs/model.md §5.12); false: the Armijo search at every iterate.
   bool consistent_watchdog = true;
+  // Consistent step: where Newton's direction closes an approaching pair's law far beyond its tangent, take the
+  // secant to the predicted gap and solve the direction again (docs/model.md §5.12). It helps where many contacts
+  // close within a step (dense frictional flow at k_n = 10³) and stalls the search where a stiff law's secant
+  // overshoots (frictionless k_n = 10⁵), so it is a choice.
+  bool consistent_secants = true;
 };
 
 // The interaction sections a scene names, each held as its physics component's own parameter struct

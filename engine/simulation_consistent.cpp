@@ -144,12 +144,13 @@ std::string Simulation::consistent_merit_newton(StepReport& report, const Eigen:
     };
     newton_direction();
     ++report.newton_iterations;
-    // Laws that the direction closes far beyond their tangent (an open contact has none) take the secant to
-    // where it put them, and the direction is solved again.
+    // With time.consistent_secants (the default), laws that the direction closes far beyond their tangent (an open
+    // contact has none) take the secant to where it put them, and the direction is solved again. That direction is
+    // not Newton's: where a stiff law's secant overshoots, the search stalls (docs/model.md §5.12).
     if (report.solve.converged && dV.allFinite()) {
       const Eigen::VectorXd predicted = V + dV;
       t0 = Clock::now();
-      const bool secants = assembler_->stiff_secants(V, predicted) > 0;
+      const bool secants = settings.consistent_secants && assembler_->stiff_secants(V, predicted) > 0;
       if (secants) assembler_->linearise_consistent(a_, V, lambda, external, settings.augmentation, full, &predicted);
       seconds_.assembly += seconds_since(t0);
       if (secants) newton_direction();

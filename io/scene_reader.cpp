@@ -723,6 +723,7 @@ Schema<TimeSection> time_schema() {
       choice("consistent_globalisation", &T::consistent_globalisation,
              {{"switching", ConsistentGlobalisation::switching}, {"merit", ConsistentGlobalisation::merit}}),
       flag("consistent_watchdog", &T::consistent_watchdog),
+      flag("consistent_secants", &T::consistent_secants),
   };
   return s;
 }

@@ -163,14 +163,17 @@ TEST_CASE("a contact that opens within the consistent step carries no tensile fo
 }
 
 // And the mirror case: a pair that approaches from outside the contact range ends the step in contact with
-// the Hertz force of its end-of-step gap balanced, without the predicted secant of docs/model.md §5.3.
+// the Hertz force of its end-of-step gap balanced, without the predicted secant of docs/model.md §5.3, whether
+// Newton's directions take the secant of a closing law (time.consistent_secants) or not.
 TEST_CASE("a contact that closes within the consistent step balances the force of its end-of-step gap",
           "[contact][consistent]") {
   const double N = 50.0;
   Scene scene = pair_scene(0.5);
   scene.time.dt = 1e-2;
+  scene.time.consistent_secants = GENERATE(true, false);
   const PairStep s = one_step(scene, 0.03, testing::squeeze_and_shear(N, 0.0));
-  INFO("gap at the end " << s.d1.norm() - 2.0 << ", Newton iterations " << s.report.newton_iterations);
+  INFO("secants " << scene.time.consistent_secants << ", gap at the end " << s.d1.norm() - 2.0
+                  << ", Newton iterations " << s.report.newton_iterations);
   REQUIRE_FALSE(s.report.newton_unconverged);
   CHECK(s.d1.norm() - 2.0 < contact_section(scene)->asperity_height);
   CHECK(s.in_contact);
