@@ -126,6 +126,9 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
   // Everything that reads input comes first, so that bad input leaves no output directory behind.
   const Configuration config = initial_configuration(scene);
   Simulation sim(scene, config);
+  // Said before the run spends its time, and again in summary.json's warnings after its result table.
+  if (const std::string stiff = stiff_step_warning(scene); writer && !stiff.empty())
+    std::fprintf(stderr, "stribeck: warning: %s\n", stiff.c_str());
   std::optional<DirectoryLock> lock;
   if (writer) {
     ensure_directory(scene.output.directory);

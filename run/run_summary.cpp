@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "engine/block_average.hpp"
+#include "engine/interactions.hpp"
 #include "engine/microstructure.hpp"
 #include "geometry/configuration_generator.hpp"
 
@@ -55,6 +56,20 @@ nlohmann::json run_warnings(const nlohmann::json& averages, double retries_per_s
     warnings.push_back(text);
   }
   return warnings;
+}
+
+std::string stiff_step_warning(const Scene& scene) {
+  const AsperityContactParameters* contact = contact_section(scene);
+  const TimeSection& t = scene.time;
+  if (!contact || contact->normal != NormalLaw::hertz || contact->kn < kStiffContactKn) return "";
+  if (t.dt > 0 || t.tolerance > 0 || t.max_displacement <= kStiffContactDisplacement) return "";
+  char text[600];
+  std::snprintf(text, sizeof text,
+                "contact.kn = %g with time.max_displacement = %g: at k_n = 1e5 the averages converge only at "
+                "max_displacement = 1e-4, and the default 1e-3 gave eta_r 15 %% low (phi = 0.57, shear rate 10; "
+                "docs/step-targets.md). Set time.max_displacement = 1e-4 for converged results",
+                contact->kn, t.max_displacement);
+  return text;
 }
 
 nlohmann::json steady_window_json(const ObservableRecorder& rec, const std::vector<double>& walls, double from) {
@@ -122,6 +137,7 @@ nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const Obs
   }
   j["averages"] = averages;
   j["warnings"] = run_warnings(averages, sim.steps() > 0 ? double(rec.step_retries()) / sim.steps() : 0.0);
+  if (const std::string stiff = stiff_step_warning(scene); !stiff.empty()) j["warnings"].push_back(stiff);
   if (scene.flow.control == FlowControl::stress && averages.contains("shear_rate")) {
     // η_r = (σ_xy/σ0)/γ̂ with the time-averaged rate: the viscosity of the controlled-stress flow curve.
     const double rate = averages["shear_rate"]["mean"].get<double>();

@@ -18,6 +18,14 @@ constexpr double kRetryWarning = 1.0;
 // per problem, empty when none.
 nlohmann::json run_warnings(const nlohmann::json& averages, double retries_per_step = 0);
 
+// Hertz contacts at least this stiff need a shorter step than the default for converged averages: at k_n = 10⁵
+// (φ = 0.57, γ̂ = 10) η_r converges at max_displacement = 10⁻⁴, and 10⁻³ is 15 % low (docs/step-targets.md).
+constexpr double kStiffContactKn = 1e5;
+constexpr double kStiffContactDisplacement = 1e-4;
+// The warning for a scene whose displacement-bounded step is longer than that at such stiffness, before the run
+// spends its time; empty otherwise (a fixed time.dt or time.tolerance picks its own step).
+std::string stiff_step_warning(const Scene& scene);
+
 // The cost of the averaging window (the samples with strain >= steady_from, as the averages take them): its
 // strain, the steps, wall seconds and solver work counted in it, and each per unit strain. `walls` is the run's
 // wall clock at every sample (results.h5 /observables/wall_seconds). Null when no sample is in the window.

@@ -125,3 +125,30 @@ TEST_CASE("the worst overlap is the largest per-step overlap, kept with its stra
   CHECK(restored.worst_overlap().strain == expected.strain);
   CHECK(restored.worst_overlap().step == expected.step);
 }
+
+// The stiff-step warning fires exactly where the default step was measured unconverged (Hertz contacts at
+// k_n >= 1e5 with a displacement-bounded step longer than 1e-4, docs/step-targets.md) and nowhere else.
+TEST_CASE("the stiff-contact step warning names the measured step and stays silent elsewhere", "[summary]") {
+  Scene scene;
+  AsperityContactParameters stiff;
+  stiff.kn = 1e5;
+  scene.interactions.set("contact", stiff);
+  const std::string warned = stiff_step_warning(scene);
+  CHECK(warned.find("time.max_displacement = 0.001") != std::string::npos);
+  CHECK(warned.find("1e-4") != std::string::npos);
+  Scene soft = scene;
+  contact_section(soft)->kn = 1e4;
+  CHECK(stiff_step_warning(soft).empty());
+  Scene resolved = scene;
+  resolved.time.max_displacement = 1e-4;
+  CHECK(stiff_step_warning(resolved).empty());
+  Scene fixed = scene;
+  fixed.time.dt = 1e-5;
+  CHECK(stiff_step_warning(fixed).empty());
+  Scene linear = scene;
+  contact_section(linear)->normal = NormalLaw::linear;
+  CHECK(stiff_step_warning(linear).empty());
+  Scene none = scene;
+  none.interactions.erase("contact");
+  CHECK(stiff_step_warning(none).empty());
+}
