@@ -82,6 +82,8 @@ TEST_CASE("S5 k_n = 1e5 φ = 0.57 log decay at γ̂ = 10: the long step matches 
   s.state = {kBox, "contact.kn=1e5", "flow.shear_rate=10"};
   s.long_step = kStiffLong;
   s.eta_tolerance = 0.10;
+  // The resolved step at this stiffness is 1e-4: the default 1e-3 is 15 % low in η_r (docs/step-targets.md).
+  s.resolved_step = {"time.max_displacement=1e-4"};
   // One strain unit and three windows, not two and four: at k_n = 1e5 the long step takes about 3200 steps per
   // strain, and the full protocol alone took 14 of the label's 45 minutes.
   s.strain = 1.0;
