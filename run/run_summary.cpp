@@ -65,10 +65,10 @@ std::string stiff_step_warning(const Scene& scene) {
   if (t.dt > 0 || t.tolerance > 0 || t.max_displacement <= kStiffContactDisplacement) return "";
   char text[600];
   std::snprintf(text, sizeof text,
-                "contact.kn = %g with time.max_displacement = %g: at k_n = 1e5 the averages converge only at "
-                "max_displacement = 1e-4, and the default 1e-3 gave eta_r 15 %% low (phi = 0.57, shear rate 10; "
-                "docs/step-targets.md). Set time.max_displacement = 1e-4 for converged results",
-                contact->kn, t.max_displacement);
+                "contact.kn = %g with time.max_displacement = %g: at k_n = %g the averages converge only at "
+                "max_displacement = %g, and the default 1e-3 gave eta_r 15 %% low (phi = 0.57, shear rate 10; "
+                "docs/step-targets.md). Set time.max_displacement = %g for converged results",
+                contact->kn, t.max_displacement, kStiffContactKn, kStiffContactDisplacement, kStiffContactDisplacement);
   return text;
 }
 

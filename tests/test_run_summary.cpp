@@ -135,7 +135,7 @@ TEST_CASE("the stiff-contact step warning names the measured step and stays sile
   scene.interactions.set("contact", stiff);
   const std::string warned = stiff_step_warning(scene);
   CHECK(warned.find("time.max_displacement = 0.001") != std::string::npos);
-  CHECK(warned.find("1e-4") != std::string::npos);
+  CHECK(warned.find("time.max_displacement = 0.0001") != std::string::npos);
   Scene soft = scene;
   contact_section(soft)->kn = 1e4;
   CHECK(stiff_step_warning(soft).empty());
