@@ -327,7 +327,7 @@ void Assembler::fill_rhs(double shear_rate, const Eigen::VectorXd* external, Eig
       if (!active(c, p)) continue;
       used = true;
       if (r.has_resistance)
-        force -= resistance_block(g.n, r.resistance) * strain_velocity(g.n, g.ai, g.aj, shear_rate);
+        force -= resistance_force(g.n, r.resistance, strain_velocity(g.n, g.ai, g.aj, shear_rate));
       force += law_force(p, r.normal_force, r.tangential_force);
       if (!params_.implicit) continue;
       if (r.normal_stiffness > 0) {
@@ -352,31 +352,42 @@ void Assembler::fill_rhs(double shear_rate, const Eigen::VectorXd* external, Eig
 
 Vector12 Assembler::end_of_step_force(std::size_t c, std::size_t p, const Eigen::VectorXd& velocity,
                                       ForcePart part) const {
+  const EndOfStepForces f = end_of_step_forces(c, p, velocity);
+  switch (part) {
+    case ForcePart::normal: return f.normal;
+    case ForcePart::tangential: return f.tangential;
+    case ForcePart::all: break;
+  }
+  return f.total();
+}
+
+Assembler::EndOfStepForces Assembler::end_of_step_forces(std::size_t c, std::size_t p,
+                                                         const Eigen::VectorXd& velocity) const {
   const PairResponse& r = responses_[c][p];
   const PairGeometry& g = geometry_[p];
-  Vector12 f = Vector12::Zero();
+  EndOfStepForces f{Vector12::Zero(), Vector12::Zero(), Vector12::Zero()};
   if (!active(c, p)) return f;
-  const bool normal = part != ForcePart::tangential, tangential = part != ForcePart::normal;
   const Vector12 v = gather(p, velocity);
-  if (r.has_resistance && part == ForcePart::all)
-    f -= resistance_block(g.n, r.resistance) * (v + strain_velocity(g.n, g.ai, g.aj, params_.shear_rate));
-  f += law_force(p, normal ? r.normal_force : 0.0, tangential ? r.tangential_force : Vec3::Zero());
+  if (r.has_resistance)
+    f.resistance = -resistance_force(g.n, r.resistance, v + strain_velocity(g.n, g.ai, g.aj, params_.shear_rate));
+  f.normal = r.normal_force * normal_operator(law_direction_[p]);
+  f.tangential = generalised_force(g, 0.0, r.tangential_force);
   if (!params_.implicit) return f;
   const Vector12 vt = v + affine_velocity(g.d, params_.shear_rate);
-  if (normal && r.normal_stiffness > 0) {
+  if (r.normal_stiffness > 0) {
     const Vector12 b = normal_operator(law_direction_[p]);
-    f -= params_.dt * r.normal_stiffness * b * b.dot(vt);
-  }
-  if (tangential && r.tangential_stiffness > 0) {
-    const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
-    f -= params_.dt * r.tangential_stiffness * S.transpose() * (S * vt);
+    f.normal -= params_.dt * r.normal_stiffness * b * b.dot(vt);
   }
   const Mat3* tangent = tangential_tangent(c, p);
-  if (tangential && tangent) {
+  if (r.tangential_stiffness > 0 || tangent) {
     const Matrix3x12 S = tangential_operator(g.n, g.ai, g.aj);
-    f -= params_.dt * S.transpose() * (*tangent * (S * vt));
+    const Vec3 slip = S * vt;
+    Vec3 spring = Vec3::Zero();
+    if (r.tangential_stiffness > 0) spring += r.tangential_stiffness * slip;
+    if (tangent) spring += *tangent * slip;
+    f.tangential -= params_.dt * S.transpose() * spring;
   }
-  if (tangential && couples_sliding(params_, r)) f += sliding_coupling_force(g, law_direction_[p], r, params_.dt, vt);
+  if (couples_sliding(params_, r)) f.tangential += sliding_coupling_force(g, law_direction_[p], r, params_.dt, vt);
   return f;
 }
 
@@ -435,7 +446,7 @@ Eigen::VectorXd Assembler::apply_resistance(const std::vector<double>& radii, co
     for (std::size_t p = 0; p < pairs_.size(); ++p) {
       const PairResponse& r = responses_[c][p];
       if (!r.has_resistance) continue;
-      const Vector12 f = resistance_block(geometry_[p].n, r.resistance) * gather(p, v);
+      const Vector12 f = resistance_force(geometry_[p].n, r.resistance, gather(p, v));
       out.segment<6>(6 * pairs_[p].i) += f.head<6>();
       out.segment<6>(6 * pairs_[p].j) += f.tail<6>();
     }

@@ -161,6 +161,12 @@ class Assembler {
   enum class ForcePart { all, normal, tangential };
   Vector12 end_of_step_force(std::size_t c, std::size_t p, const Eigen::VectorXd& velocity,
                              ForcePart part = ForcePart::all) const;
+  // The same force in its parts, from one pass: the total is their sum (the stress's breakdown needs all three).
+  struct EndOfStepForces {
+    Vector12 resistance, normal, tangential;
+    Vector12 total() const { return resistance + normal + tangential; }
+  };
+  EndOfStepForces end_of_step_forces(std::size_t c, std::size_t p, const Eigen::VectorXd& velocity) const;
   const AssemblyParameters& parameters() const { return params_; }
   // R v: the hydrodynamic resistance alone (self drag and the pairs' lubrication), without the stiffness dt K
   // of the assembled matrix R + dt K. The error controller's filter needs it (docs/model.md §5.13).

@@ -53,7 +53,7 @@ Eigen::VectorXd Assembler::hydrodynamic_load(const Eigen::VectorXd* external) co
       const PairResponse& r = responses_[c][p];
       if (!r.has_resistance) continue;
       const PairGeometry& g = geometry_[p];
-      const Vector12 f = -resistance_block(g.n, r.resistance) * strain_velocity(g.n, g.ai, g.aj, params_.shear_rate);
+      const Vector12 f = -resistance_force(g.n, r.resistance, strain_velocity(g.n, g.ai, g.aj, params_.shear_rate));
       load.segment<6>(6 * g.i) += f.head<6>();
       load.segment<6>(6 * g.j) += f.tail<6>();
     }

@@ -34,6 +34,24 @@ Matrix12 resistance_block(const Vec3& n, const LubricationScalars& s) {
   return R;
 }
 
+// The block's rows written out (docs/model.md §3): with Δ = U_i - U_j and A = X^A P + Y^A Q,
+// F_i = AΔ + Y^B_ii n×Ω_i - Y^B_jj n×Ω_j = -F_j, T_i = Y^B_ii Δ×n + Y^C_ii QΩ_i + Y^C_ij QΩ_j,
+// T_j = -Y^B_jj Δ×n + Y^C_ij QΩ_i + Y^C_jj QΩ_j.
+Vector12 resistance_force(const Vec3& n, const LubricationScalars& s, const Vector12& v) {
+  const Vec3 delta = v.segment<3>(0) - v.segment<3>(6);
+  const Vec3 wi = v.segment<3>(3), wj = v.segment<3>(9);
+  const double dn = n.dot(delta);
+  const Vec3 a_delta = s.xa * dn * n + s.ya * (delta - dn * n);
+  const Vec3 qwi = wi - n.dot(wi) * n, qwj = wj - n.dot(wj) * n;
+  const Vec3 dxn = delta.cross(n);
+  Vector12 f;
+  f.segment<3>(0) = a_delta + s.yb_ii * n.cross(wi) - s.yb_jj * n.cross(wj);
+  f.segment<3>(3) = s.yb_ii * dxn + s.yc_ii * qwi + s.yc_ij * qwj;
+  f.segment<3>(6) = -f.segment<3>(0);
+  f.segment<3>(9) = -s.yb_jj * dxn + s.yc_ij * qwi + s.yc_jj * qwj;
+  return f;
+}
+
 Vector12 normal_operator(const Vec3& n) {
   Vector12 b = Vector12::Zero();
   b.segment<3>(0) = -n;

@@ -14,6 +14,9 @@ using Matrix6 = Eigen::Matrix<double, 6, 6>;
 
 // Ball–Melrose resistance block of docs/model.md §3 (force = -block · velocity).
 Matrix12 resistance_block(const Vec3& n, const LubricationScalars& s);
+// resistance_block(n, s) · v without forming the block: a fifth of the work where only the product is wanted
+// (the right-hand side's strain forcing, the stress, the residuals).
+Vector12 resistance_force(const Vec3& n, const LubricationScalars& s, const Vector12& v);
 // b = (-n, 0, n, 0): b·V is the rate of separation n·(U_j - U_i).
 Vector12 normal_operator(const Vec3& n);
 // S = Q[-I, a_i[n]×, I, a_j[n]×]: S V is the tangential slip velocity w of docs/model.md §4.4.

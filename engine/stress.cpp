@@ -44,22 +44,22 @@ StressBreakdown compute_stress(const Assembler& assembler, const Eigen::VectorXd
       out.details.push_back({components[c]->name() + "_normal", Mat3::Zero()});
       out.details.push_back({components[c]->name() + "_tangential", Mat3::Zero()});
     }
+  // A contact component's first entry in details (normal, then tangential); none for the others.
+  constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  std::vector<std::size_t> detail_slot(components.size(), kNone);
+  for (std::size_t k = 0; k < contact_components.size(); ++k) detail_slot[contact_components[k]] = 2 * k;
   for (std::size_t p = 0; p < assembler.pair_count(); ++p) {
     if (!assembler.counted(p)) continue;
     const PairGeometry& g = assembler.geometry(p);
     for (std::size_t c = 0; c < components.size(); ++c) {
       if (!assembler.active(c, p)) continue;
-      const Vec3 f_i = assembler.end_of_step_force(c, p, velocity).head<3>();
+      const Assembler::EndOfStepForces f = assembler.end_of_step_forces(c, p, velocity);
       const bool hydro = components[c]->group() == StressGroup::hydrodynamic;
       const Vec3 r_ij = hydro ? Vec3(-(g.ai + g.aj) * g.n) : Vec3(-g.d);
-      add(out.by_component[c], r_ij, f_i);
-    }
-    for (std::size_t k = 0; k < contact_components.size(); ++k) {
-      const std::size_t c = contact_components[k];
-      if (!assembler.active(c, p)) continue;
-      using Part = Assembler::ForcePart;
-      add(out.details[2 * k].second, -g.d, assembler.end_of_step_force(c, p, velocity, Part::normal).head<3>());
-      add(out.details[2 * k + 1].second, -g.d, assembler.end_of_step_force(c, p, velocity, Part::tangential).head<3>());
+      add(out.by_component[c], r_ij, f.total().head<3>());
+      if (detail_slot[c] == kNone) continue;
+      add(out.details[detail_slot[c]].second, -g.d, f.normal.head<3>());
+      add(out.details[detail_slot[c] + 1].second, -g.d, f.tangential.head<3>());
     }
   }
   if (assembler.distributed()) {  // each rank summed the pairs it counts

@@ -134,3 +134,19 @@ TEST_CASE("virial identity and dissipation of the lubrication stress", "[resista
     CHECK(power > 0);
   }
 }
+
+TEST_CASE("resistance_force is the block's product, written out", "[resistance]") {
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  LubricationParameters p;
+  for (double lambda : {1.0, 1.4, 1.0 / 1.4}) {
+    for (double h : {0.0, 1e-3, 0.05, 0.4}) {
+      const Vec3 n = testing::random_unit(rng);
+      const LubricationScalars s = lubrication_scalars(1.0, lambda, h, p);
+      Vector12 v;
+      for (int k = 0; k < 12; ++k) v(k) = u(rng);
+      const Vector12 block = resistance_block(n, s) * v;
+      CHECK((resistance_force(n, s, v) - block).norm() <= 1e-13 * resistance_block(n, s).norm() * v.norm());
+    }
+  }
+}
