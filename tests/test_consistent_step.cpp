@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <sstream>
 
 #include "engine/interactions.hpp"
@@ -423,4 +424,64 @@ TEST_CASE("Newton on the consistent step converges quadratically near the soluti
     }
   }
   CHECK(checked >= 3);
+}
+
+// The same identity on many bodies: every pair of a sheared φ = 0.57 state at k_n = 10⁵ (contacts sticking and
+// sliding, the barrier, van der Waals, lubrication, pairs across the Lees–Edwards boundary) linearised at once.
+// The reduced residual takes each friction force from the plain return mapping at the end-of-step limit, as the
+// two-sphere check does; the full Newton matrix (SPD part and coupling) must be its derivative along any direction.
+TEST_CASE("the consistent step's full Newton matrix is the derivative of its residual on a sheared φ = 0.57 state",
+          "[contact][consistent][tangent]") {
+  const std::string data = std::string(STRIBECK_SOURCE_DIR) + "/tests/data/phi057_kn1e5_sheared.txt";
+  const Scene scene = read_scene(std::string(STRIBECK_SOURCE_DIR) + "/cases/paper/phi057_log_decay.toml",
+                                 {"particles.configuration=" + data, "flow.shear_rate=10", "contact.kn=1e5",
+                                  "time.max_displacement=1e-3", "flow.strain=1", "flow.steady_from=0"});
+  Simulation sim(scene, initial_configuration(scene));
+  sim.step();  // the default step: springs loaded, a velocity of the sheared flow
+  const auto components = make_interactions(scene);
+  std::vector<const PairInteraction*> raw;
+  for (const auto& c : components) raw.push_back(c.get());
+  Assembler a(raw);
+  const int n = static_cast<int>(sim.positions().size());
+  a.set_pairs(n, sim.neighbours().pairs(), true);
+  a.set_history_slots(sim.assembler().history_slots());
+  a.update_geometry(sim.box(), sim.positions(), sim.radii());
+  AssemblyParameters p;
+  p.shear_rate = sim.shear_rate();
+  p.dt = 1e-4;  // about 10 of the default steps here: springs beyond their limit, gaps closing and opening
+  a.assemble(p, sim.radii(), sim.velocity(), nullptr);
+  const Eigen::VectorXd v = sim.velocity();
+  a.linearise_consistent(sim.radii(), v, a.spring_forces(v), nullptr, 1.0, true);
+  int stick = 0, slip = 0;
+  for (FrictionBranch b : a.friction_branches()) {
+    if (b == FrictionBranch::stick) ++stick;
+    if (b == FrictionBranch::slip) ++slip;
+  }
+  INFO("sticking " << stick << ", sliding " << slip);
+  REQUIRE(stick > 0);
+  REQUIRE(slip > 0);
+  const auto reduced = [&](const Eigen::VectorXd& x) { return a.consistent_residual(x, a.spring_forces(x)).balance; };
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int trial = 0; trial < 4; ++trial) {
+    Eigen::VectorXd dir(v.size());
+    for (Eigen::Index k = 0; k < dir.size(); ++k) dir(k) = g(rng);
+    dir *= v.norm() / dir.norm();
+    Eigen::VectorXd product(v.size());
+    a.matrix().multiply(dir.data(), product.data());
+    if (a.has_coupling()) product += a.coupling() * dir;
+    const Eigen::VectorXd newton = -product;
+    // Central differences at steps 10⁻⁶ and 10⁻⁷ of the velocity's size, large against the stiff laws' round-off
+    // (about 5·10⁻⁶ of |J d| at 10⁻⁸). A contact within that distance of a kink — the edge of its Coulomb disc,
+    // its opening — makes the difference depend on the step: on this state one does at 10⁻⁶ along two of the
+    // four directions (1.4 % of |J d|, all of it in one particle's torque), none at 10⁻⁷ (5·10⁻⁷). The smaller of
+    // the two errors is checked.
+    double error = std::numeric_limits<double>::infinity();
+    for (double eps : {1e-6, 1e-7}) {
+      const Eigen::VectorXd fd = (reduced(v + eps * dir) - reduced(v - eps * dir)) / (2 * eps);
+      error = std::min(error, (fd - newton).norm() / newton.norm());
+    }
+    INFO("direction " << trial << ": |J d| " << newton.norm() << ", relative difference " << error);
+    CHECK(error <= 1e-5);
+  }
 }
