@@ -477,11 +477,19 @@ void Simulation::save(ArchiveWriter& out) const {
   assembler_->save_histories(out);
 }
 
+Configuration Simulation::saved_particles(ArchiveReader& in) {
+  Configuration c;
+  c.lees_edwards_offset = in.get_double();
+  c.positions = in.get_vec3s();
+  c.radii = in.get_doubles();
+  return c;
+}
+
 void Simulation::restore(ArchiveReader& in) {
-  box_.set_offset(in.get_double());
-  x_ = in.get_vec3s();
-  const std::vector<double> radii = in.get_doubles();
-  if (radii != a_) throw std::runtime_error("checkpoint: the particles differ from the scene's configuration");
+  Configuration saved = saved_particles(in);
+  if (saved.radii != a_) throw std::runtime_error("checkpoint: the particles differ from the scene's configuration");
+  box_.set_offset(saved.lees_edwards_offset);
+  x_ = std::move(saved.positions);
   velocity_ = in.get_vector();
   strain_ = in.get_double();
   time_ = in.get_double();

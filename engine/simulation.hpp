@@ -111,6 +111,10 @@ class Simulation {
   // share_pair_histories() on every rank first: each rank keeps only the springs of its own pairs current.
   void save(ArchiveWriter& out) const;
   void restore(ArchiveReader& in);
+  // The particles a save() begins with (image offset, positions, radii; the box is the scene's), read from `in`
+  // where restore() would start: a restored run starts from them rather than from a configuration it would
+  // overwrite.
+  static Configuration saved_particles(ArchiveReader& in);
   // Strain, time and step count back to zero, the state kept: a run branched from another's checkpoint.
   void restart_clock() { strain_ = time_ = 0; step_ = 0; analyses_ = 0; }
 

@@ -475,13 +475,18 @@ double minimum_surface_gap(const Configuration& config, double up_to) {
   return smallest;
 }
 
-Configuration generate_configuration(const ConfigurationRequest& request) {
+Configuration planned_particles(const ConfigurationRequest& request) {
   validate(request);
   const Plan plan = request.count > 0 ? plan_from_count(request) : plan_from_box(request);
   Configuration config;
   config.box = plan.box;
   config.radii = species_radii(plan.counts, request.radii);
   if (config.radii.empty()) fail("the box holds no particle at volume fraction " + str(request.volume_fraction));
+  return config;
+}
+
+Configuration generate_configuration(const ConfigurationRequest& request) {
+  Configuration config = planned_particles(request);
   // Random centres, then (for a large system) numbered in space with their radii, so that the species stay mixed.
   std::vector<Vec3> start = random_positions(config.radii.size(), config.box, request.seed);
   if (config.radii.size() >= kSpatialOrderFrom) number_in_spatial_order(start, config.radii, config.box);

@@ -36,6 +36,10 @@ struct ConfigurationRequest {
 // Throws std::runtime_error if the request is invalid or the gaps cannot be opened at this φ.
 Configuration generate_configuration(const ConfigurationRequest& request);
 
+// The box and the radii, in species order, that generate_configuration would give, without placing the particles
+// (no positions): what a run restored from a checkpoint checks the saved particles against.
+Configuration planned_particles(const ConfigurationRequest& request);
+
 // φ computed from the configuration itself.
 double volume_fraction(const Configuration& config);
 

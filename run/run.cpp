@@ -123,8 +123,11 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
   const bool writer = writes_output();
   outcome.results_file = scene.output.directory + "/results.h5";
   outcome.summary_file = scene.output.directory + "/summary.json";
-  // Everything that reads input comes first, so that bad input leaves no output directory behind.
-  const Configuration config = initial_configuration(scene);
+  // Everything that reads input comes first, so that bad input leaves no output directory behind. A run that
+  // will restore a checkpoint (its own first, as restore_checkpoint does) starts from its particles.
+  const std::string own_checkpoint = scene.output.directory + "/" + kCheckpointFile;
+  const Configuration config = starting_configuration(
+      scene, std::filesystem::exists(own_checkpoint) ? own_checkpoint : scene.particles.checkpoint);
   Simulation sim(scene, config);
   // Said before the run spends its time, and again in summary.json's warnings after its result table.
   if (const std::string stiff = stiff_step_warning(scene); writer && !stiff.empty())

@@ -187,6 +187,20 @@ TEST_CASE("a run branched from a checkpoint continues the parent's state bitwise
   const Scene other = read_scene(kScene, {"output.directory=" + dir + "/other", checkpoint, "particles.count=61"});
   Simulation wrong(other, initial_configuration(other));
   CHECK_THROWS_WITH(branch_from_checkpoint(other, wrong), Catch::Contains("particles.checkpoint"));
+
+  // A run starts a branch from the checkpoint's particles, placing none: the same 20 steps, to the bit, even where
+  // the scene's gap request could not be placed at all. Other particles fall back to the generator, and the
+  // branch refuses them as above.
+  const Scene unplaceable = read_scene(kScene, {"output.directory=" + dir + "/unplaceable", checkpoint,
+                                                "particles.min_gap=0.45"});
+  REQUIRE_THROWS(initial_configuration(unplaceable));
+  Simulation started(unplaceable, starting_configuration(unplaceable, unplaceable.particles.checkpoint));
+  branch_from_checkpoint(unplaceable, started);
+  for (int k = 0; k < 20; ++k) started.step();
+  CHECK(started.positions() == parent.positions());
+  Simulation fallback(other, starting_configuration(other, other.particles.checkpoint));
+  CHECK(fallback.positions().size() == 61);
+  CHECK_THROWS_WITH(branch_from_checkpoint(other, fallback), Catch::Contains("particles.checkpoint"));
   fs::remove_all(dir);
 }
 
