@@ -37,8 +37,22 @@ Microstructure measure_microstructure(const Assembler& assembler, double asperit
   double gaps = 0;
   m.mu_pdf.assign(kMuHistogram.bins, 0.0);
   long sliding = 0;
+  double ratio_sum = 0;
+  const double dt = assembler.parameters().dt;
+  const auto& components = assembler.components();
   for (std::size_t p = 0; p < assembler.pair_count(); ++p) {
     if (!assembler.counted(p)) continue;
+    double stiffness = 0, squeeze = 0;
+    for (std::size_t c = 0; c < components.size(); ++c) {
+      const PairResponse& r = assembler.response(c, p);
+      if (components[c]->group() == StressGroup::contact) stiffness += r.normal_stiffness;
+      if (r.has_resistance) squeeze += r.resistance.xa;
+    }
+    if (stiffness > 0) {
+      const PairGeometry& g = assembler.geometry(p);
+      ratio_sum += dt * stiffness / (squeeze + g.ai * g.aj / (g.ai + g.aj));
+      ++m.loaded_contacts;
+    }
     const double lambda = assembler.geometry(p).h / asperity_height;
     if (add_sample(m.gap_pdf, kGapHistogram, lambda)) {
       gaps += 1;
@@ -53,7 +67,7 @@ Microstructure measure_microstructure(const Assembler& assembler, double asperit
   if (assembler.distributed()) {  // each rank counted its own pairs
     std::vector<double> all;
     for (const auto* h : {&m.gap_pdf, &m.gap_contact_pdf, &m.mu_pdf}) all.insert(all.end(), h->begin(), h->end());
-    all.insert(all.end(), {gaps, double(m.contacts), double(sliding)});
+    all.insert(all.end(), {gaps, double(m.contacts), double(sliding), ratio_sum, double(m.loaded_contacts)});
     sum_over_ranks(all);
     std::size_t k = 0;
     for (auto* h : {&m.gap_pdf, &m.gap_contact_pdf, &m.mu_pdf})
@@ -61,7 +75,10 @@ Microstructure measure_microstructure(const Assembler& assembler, double asperit
     gaps = all[k];
     m.contacts = std::lround(all[k + 1]);
     sliding = std::lround(all[k + 2]);
+    ratio_sum = all[k + 3];
+    m.loaded_contacts = std::lround(all[k + 4]);
   }
+  m.contact_stiffness_ratio = m.loaded_contacts > 0 ? ratio_sum / m.loaded_contacts : 0;
   to_density(m.gap_pdf, kGapHistogram);
   to_density(m.gap_contact_pdf, kGapContactHistogram, gaps);
   to_density(m.mu_pdf, kMuHistogram);

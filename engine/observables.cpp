@@ -62,6 +62,7 @@ void ObservableRecorder::add_step(const Simulation& sim, const StepReport& repor
   per_step_sums_["solver/seconds_per_step"] +=
       report.solve.seconds_analysis + report.solve.seconds_factorization + report.solve.seconds_solve;
   per_step_sums_["velocity/correlation"] += report.velocity_correlation;
+  per_step_sums_["step/contact_stiffness_ratio"] += m.contact_stiffness_ratio;
   per_step_sums_["velocity/reversal_fraction"] += report.velocity_correlation < 0 ? 1.0 : 0.0;
   per_step_sums_["newton/unconverged_fraction"] += report.newton_unconverged ? 1.0 : 0.0;
   weight_ += w;

@@ -14,6 +14,11 @@ constexpr double kReversalWarning = 0.2;
 // settings of the stiffness sweep redo 2 % of their steps, a truncated Newton with time.retry_failed_steps
 // every step four times (docs/decisions.md, "Retried steps are off by default").
 constexpr double kRetryWarning = 1.0;
+// The mean step over the loaded contacts' relaxation time (step/contact_stiffness_ratio, engine/microstructure.hpp)
+// above which a steady state is warned about: the default step gave η_r converged within 1 % at 1.3 and 8.0 and
+// 15–20 % low at 13.7 and 14.6 (φ = 0.57 log decay: k_n = 10³ and 10⁴ at γ̂ = 10; 10⁴ at γ̂ = 1, 10⁵ at γ̂ = 10;
+// docs/step-targets.md).
+constexpr double kContactStiffnessWarning = 10.0;
 // The warnings of summary.json from its steady-state averages and the run's step retries per step: one text
 // per problem, empty when none.
 nlohmann::json run_warnings(const nlohmann::json& averages, double retries_per_step = 0);

@@ -1,6 +1,7 @@
 // docs/model.md §6: the gap density near contact refines the full-range one, with the same normalisation.
 #include <catch2/catch.hpp>
 
+#include "engine/interactions.hpp"
 #include "engine/microstructure.hpp"
 #include "test_support.hpp"
 
@@ -29,5 +30,39 @@ TEST_CASE("the near-contact gap density integrates to the full-range density's p
     double mean = 0;
     for (int j = 0; j < 20; ++j) mean += m.gap_contact_pdf[20 * k + j] / 20;
     CHECK(mean == Approx(m.gap_pdf[wide]).margin(1e-12));
+  }
+}
+
+TEST_CASE("the contact stiffness ratio is the step over a loaded contact's squeeze relaxation time",
+          "[microstructure]") {
+  Scene scene = testing::contact_scene(FrictionLaw::log_decay);
+  contact_section(scene)->kn = 1e4;
+  const auto components = make_interactions(scene);
+  std::vector<const PairInteraction*> raw;
+  for (const auto& c : components) raw.push_back(c.get());
+  const double dt = 1e-4, h_r = contact_section(scene)->asperity_height;
+  for (double gap : {h_r - 1e-4, 2 * h_r}) {  // pressed into its asperities, then apart
+    const Configuration config = testing::two_spheres(gap);
+    Assembler a(raw);
+    a.set_pairs(2, {IndexPair{0, 1}}, true);
+    a.update_geometry(LeesEdwardsBox(config.box), config.positions, config.radii);
+    AssemblyParameters p;
+    p.dt = dt;
+    a.assemble(p, config.radii, Eigen::VectorXd::Zero(12), nullptr);
+    double kn = 0, xa = 0;
+    for (std::size_t c = 0; c < components.size(); ++c) {
+      if (components[c]->group() == StressGroup::contact) kn += a.response(c, 0).normal_stiffness;
+      if (a.response(c, 0).has_resistance) xa += a.response(c, 0).resistance.xa;
+    }
+    const Microstructure m = measure_microstructure(a, h_r, 2);
+    INFO("gap " << gap << ": k'_n " << kn << ", X^A " << xa);
+    if (gap < h_r) {
+      REQUIRE(kn > 0);
+      CHECK(m.loaded_contacts == 1);
+      CHECK(m.contact_stiffness_ratio == Approx(dt * kn / (xa + 0.5)).epsilon(1e-12));  // unit spheres: drag 1/2
+    } else {
+      CHECK(m.loaded_contacts == 0);
+      CHECK(m.contact_stiffness_ratio == 0.0);
+    }
   }
 }

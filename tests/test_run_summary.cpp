@@ -43,6 +43,22 @@ TEST_CASE("a steady state whose velocity reverses in more than 20 % of its steps
   CHECK(run_warnings(nlohmann::json::object()).empty());
 }
 
+TEST_CASE("a steady state whose step is far beyond its contacts' relaxation time is warned about", "[summary]") {
+  auto with_ratio = [](double r) {
+    nlohmann::json a;
+    a["step/contact_stiffness_ratio"] = {{"mean", r}, {"error", 0.0}};
+    return a;
+  };
+  CHECK(run_warnings(with_ratio(7.95)).empty());  // k_n = 10⁴ at γ̂ = 10: the default step converged
+  CHECK(run_warnings(with_ratio(kContactStiffnessWarning)).empty());
+  const nlohmann::json w = run_warnings(with_ratio(14.56));  // k_n = 10⁵ at γ̂ = 10: 15 % low
+  REQUIRE(w.size() == 1);
+  const std::string text = w[0].get<std::string>();
+  CHECK(text.find("14.6 times") != std::string::npos);
+  CHECK(text.find("time.max_displacement") != std::string::npos);
+  CHECK(run_warnings(with_ratio(std::nan(""))).empty());
+}
+
 TEST_CASE("a run that redoes its steps more than once per step on average is warned about", "[summary]") {
   const nlohmann::json none = nlohmann::json::object();
   CHECK(run_warnings(none, 0.02).empty());  // the stiffness sweep's retried steps
