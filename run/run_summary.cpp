@@ -60,8 +60,9 @@ nlohmann::json run_warnings(const nlohmann::json& averages, double retries_per_s
     char text[600];
     std::snprintf(text, sizeof text,
                   "the step was %.1f times the loaded contacts' relaxation time on average (dt k'_n/zeta_n, "
-                  "step/contact_stiffness_ratio): above %g the default step was measured 15-20 %% low in eta_r "
-                  "(docs/step-targets.md). Check the averages at a smaller time.max_displacement",
+                  "step/contact_stiffness_ratio): above %g the default step was measured 4 %% (at 11) to 15-20 %% "
+                  "(at 14-15) low in eta_r (docs/step-targets.md). Check the averages at a smaller "
+                  "time.max_displacement",
                   stiffness, kContactStiffnessWarning);
     warnings.push_back(text);
   }

@@ -15,9 +15,9 @@ constexpr double kReversalWarning = 0.2;
 // every step four times (docs/decisions.md, "Retried steps are off by default").
 constexpr double kRetryWarning = 1.0;
 // The mean step over the loaded contacts' relaxation time (step/contact_stiffness_ratio, engine/microstructure.hpp)
-// above which a steady state is warned about: the default step gave η_r converged within 1 % at 1.3 and 8.0 and
-// 15–20 % low at 13.7 and 14.6 (φ = 0.57 log decay: k_n = 10³ and 10⁴ at γ̂ = 10; 10⁴ at γ̂ = 1, 10⁵ at γ̂ = 10;
-// docs/step-targets.md).
+// above which a steady state is warned about. On φ = 0.57 log decay the default step's η_r was within about 1 % of
+// converged at a ratio of 8 (k_n = 10⁴, γ̂ = 10), 4 % low at 11 (k_n = 10³, γ̂ = 0.3) and 15–20 % low at 14–15
+// (k_n = 10⁴ at γ̂ = 1, 10⁵ at γ̂ = 10; docs/step-targets.md).
 constexpr double kContactStiffnessWarning = 10.0;
 // The warnings of summary.json from its steady-state averages and the run's step retries per step: one text
 // per problem, empty when none.
