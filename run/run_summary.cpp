@@ -55,18 +55,24 @@ nlohmann::json run_warnings(const nlohmann::json& averages, double retries_per_s
                   retries_per_step);
     warnings.push_back(text);
   }
-  const double stiffness = steady_mean(averages, "step/contact_stiffness_ratio");
-  if (stiffness > kContactStiffnessWarning) {
-    char text[600];
-    std::snprintf(text, sizeof text,
-                  "the step was %.1f times the loaded contacts' relaxation time on average (dt k'_n/zeta_n, "
-                  "step/contact_stiffness_ratio): above %g the default step was measured 4 %% (at 11) to 15-20 %% "
-                  "(at 14-15) low in eta_r (docs/step-targets.md). Check the averages at a smaller "
-                  "time.max_displacement",
-                  stiffness, kContactStiffnessWarning);
-    warnings.push_back(text);
-  }
   return warnings;
+}
+
+std::string contact_stiffness_warning(const Scene& scene, const nlohmann::json& averages) {
+  const TimeSection& t = scene.time;
+  // Calibrated at the default step only: longer steps have their own measured errors (docs/step-targets.md), and
+  // at k_n = 10³, γ̂ = 10 the 3·10⁻² step is within 1 % at a ratio near 40.
+  if (t.dt > 0 || t.tolerance > 0 || t.max_displacement > kDefaultMaxDisplacement) return "";
+  const double stiffness = steady_mean(averages, "step/contact_stiffness_ratio");
+  if (!(stiffness > kContactStiffnessWarning)) return "";
+  char text[600];
+  std::snprintf(text, sizeof text,
+                "the step was %.1f times the loaded contacts' relaxation time on average (dt k'_n/zeta_n, "
+                "step/contact_stiffness_ratio): above %g the default step was measured 4 %% (at 11) to 15-20 %% "
+                "(at 14-15) low in eta_r (docs/step-targets.md). Check the averages at a smaller "
+                "time.max_displacement",
+                stiffness, kContactStiffnessWarning);
+  return text;
 }
 
 std::string stiff_step_warning(const Scene& scene) {
@@ -149,6 +155,8 @@ nlohmann::json summary_json(const Scene& scene, const Simulation& sim, const Obs
   j["averages"] = averages;
   j["warnings"] = run_warnings(averages, sim.steps() > 0 ? double(rec.step_retries()) / sim.steps() : 0.0);
   if (const std::string stiff = stiff_step_warning(scene); !stiff.empty()) j["warnings"].push_back(stiff);
+  if (const std::string ratio = contact_stiffness_warning(scene, averages); !ratio.empty())
+    j["warnings"].push_back(ratio);
   if (scene.flow.control == FlowControl::stress && averages.contains("shear_rate")) {
     // η_r = (σ_xy/σ0)/γ̂ with the time-averaged rate: the viscosity of the controlled-stress flow curve.
     const double rate = averages["shear_rate"]["mean"].get<double>();

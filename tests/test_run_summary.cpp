@@ -49,14 +49,25 @@ TEST_CASE("a steady state whose step is far beyond its contacts' relaxation time
     a["step/contact_stiffness_ratio"] = {{"mean", r}, {"error", 0.0}};
     return a;
   };
-  CHECK(run_warnings(with_ratio(7.95)).empty());  // k_n = 10⁴ at γ̂ = 10: the default step converged
-  CHECK(run_warnings(with_ratio(kContactStiffnessWarning)).empty());
-  const nlohmann::json w = run_warnings(with_ratio(14.56));  // k_n = 10⁵ at γ̂ = 10: 15 % low
-  REQUIRE(w.size() == 1);
-  const std::string text = w[0].get<std::string>();
+  const Scene scene;  // the default step
+  REQUIRE(scene.time.max_displacement == kDefaultMaxDisplacement);
+  CHECK(contact_stiffness_warning(scene, with_ratio(7.95)).empty());  // k_n = 10⁴ at γ̂ = 10: converged
+  CHECK(contact_stiffness_warning(scene, with_ratio(kContactStiffnessWarning)).empty());
+  const std::string text = contact_stiffness_warning(scene, with_ratio(14.56));  // k_n = 10⁵ at γ̂ = 10: 15 % low
   CHECK(text.find("14.6 times") != std::string::npos);
   CHECK(text.find("time.max_displacement") != std::string::npos);
-  CHECK(run_warnings(with_ratio(std::nan(""))).empty());
+  CHECK(contact_stiffness_warning(scene, with_ratio(std::nan(""))).empty());
+  CHECK(contact_stiffness_warning(scene, nlohmann::json::object()).empty());
+  // Longer steps have their own measured errors: k_n = 10³, γ̂ = 10 at 3·10⁻² is within 1 % at a ratio near 40.
+  Scene longer = scene;
+  longer.time.max_displacement = 0.03;
+  CHECK(contact_stiffness_warning(longer, with_ratio(40)).empty());
+  Scene shorter = scene;
+  shorter.time.max_displacement = 3e-4;
+  CHECK_FALSE(contact_stiffness_warning(shorter, with_ratio(14.56)).empty());
+  Scene fixed = scene;
+  fixed.time.dt = 1e-5;
+  CHECK(contact_stiffness_warning(fixed, with_ratio(14.56)).empty());
 }
 
 TEST_CASE("a run that redoes its steps more than once per step on average is warned about", "[summary]") {
