@@ -42,6 +42,15 @@ Microstructure measure_microstructure(const Assembler& assembler, double asperit
   const auto& components = assembler.components();
   for (std::size_t p = 0; p < assembler.pair_count(); ++p) {
     if (!assembler.counted(p)) continue;
+    const double lambda = assembler.geometry(p).h / asperity_height;
+    if (add_sample(m.gap_pdf, kGapHistogram, lambda)) {
+      gaps += 1;
+      add_sample(m.gap_contact_pdf, kGapContactHistogram, lambda);
+    }
+    const PairStatus s = assembler.status(p);
+    if (!s.in_contact) continue;
+    ++m.contacts;
+    // Only contacts' responses are read: this pass runs every step, and the pair loops are bound by memory.
     double stiffness = 0, squeeze = 0;
     for (std::size_t c = 0; c < components.size(); ++c) {
       const PairResponse& r = assembler.response(c, p);
@@ -53,14 +62,6 @@ Microstructure measure_microstructure(const Assembler& assembler, double asperit
       ratio_sum += dt * stiffness / (squeeze + g.ai * g.aj / (g.ai + g.aj));
       ++m.loaded_contacts;
     }
-    const double lambda = assembler.geometry(p).h / asperity_height;
-    if (add_sample(m.gap_pdf, kGapHistogram, lambda)) {
-      gaps += 1;
-      add_sample(m.gap_contact_pdf, kGapContactHistogram, lambda);
-    }
-    const PairStatus s = assembler.status(p);
-    if (!s.in_contact) continue;
-    ++m.contacts;
     if (s.sliding) ++sliding;
     add_sample(m.mu_pdf, kMuHistogram, std::min(s.mu, kMuHistogram.hi * (1 - 1e-12)));
   }

@@ -31,7 +31,7 @@ struct Microstructure {
   double contact_number = 0;     // 2 × contacts / N
   double sliding_fraction = 0;   // sliding contacts / contacts
   long contacts = 0;
-  // How far the step is from resolving the loaded contacts: the mean over pairs whose contact laws have a normal
+  // How far the step is from resolving the loaded contacts: the mean over contacts whose laws have a normal
   // stiffness of dt k'_n/ζ_n, k'_n their assembled stiffness and ζ_n the pair's squeeze resistance (lubrication's
   // X^A and the two Stokes drags in series). It is the step over the contact's relaxation time; docs/step-targets.md
   // relates it to the default step's error.
