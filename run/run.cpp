@@ -125,7 +125,7 @@ RunOutcome run_scene(const Scene& scene, bool show_progress) {
   outcome.summary_file = scene.output.directory + "/summary.json";
   // Everything that reads input comes first, so that bad input leaves no output directory behind. A run that
   // will restore a checkpoint (its own first, as restore_checkpoint does) starts from its particles.
-  const std::string own_checkpoint = scene.output.directory + "/" + kCheckpointFile;
+  const std::string own_checkpoint = checkpoint_path(scene);
   const Configuration config = starting_configuration(
       scene, std::filesystem::exists(own_checkpoint) ? own_checkpoint : scene.particles.checkpoint);
   Simulation sim(scene, config);

@@ -8,7 +8,7 @@
 namespace stribeck {
 
 void write_checkpoint(const Scene& scene, Simulation& sim, const ObservableRecorder& rec, const Schedule& s) {
-  ArchiveWriter out(scene.output.directory + "/" + kCheckpointFile);
+  ArchiveWriter out(checkpoint_path(scene));
   out.put(scene.resolved_toml);
   sim.save(out);
   rec.save(out);
@@ -23,7 +23,7 @@ void write_checkpoint(const Scene& scene, Simulation& sim, const ObservableRecor
 // True when a checkpoint of this very scene was found and restored. The archive checks its version and
 // checksum when opened, before any of it reaches the simulation: a damaged file is refused, never resumed.
 bool restore_checkpoint(const Scene& scene, Simulation& sim, ObservableRecorder& rec, Schedule& s) {
-  const std::string path = scene.output.directory + "/" + kCheckpointFile;
+  const std::string path = checkpoint_path(scene);
   std::error_code ec;
   const auto status = std::filesystem::symlink_status(path, ec);
   if (status.type() == std::filesystem::file_type::not_found) return false;

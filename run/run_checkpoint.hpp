@@ -2,6 +2,7 @@
 // output.directory/checkpoint.bin, so that a restarted run continues exactly where it stopped.
 #pragma once
 #include <cstdint>
+#include <string>
 
 #include "engine/observables.hpp"
 #include "engine/simulation.hpp"
@@ -10,6 +11,8 @@
 namespace stribeck {
 
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
+// The run's own checkpoint: where it writes and resumes from.
+inline std::string checkpoint_path(const Scene& scene) { return scene.output.directory + "/" + kCheckpointFile; }
 
 // Run-loop state that a checkpoint carries besides the simulation and the recorder.
 struct Schedule {

@@ -62,7 +62,7 @@ std::string contact_stiffness_warning(const Scene& scene, const nlohmann::json& 
   const TimeSection& t = scene.time;
   // Calibrated at the default step only: longer steps have their own measured errors (docs/step-targets.md), and
   // at k_n = 10³, γ̂ = 10 the 3·10⁻² step is within 1 % at a ratio near 40.
-  if (t.dt > 0 || t.tolerance > 0 || t.max_displacement > kDefaultMaxDisplacement) return "";
+  if (t.dt > 0 || t.tolerance > 0 || t.max_displacement > TimeSection{}.max_displacement) return "";
   const double stiffness = steady_mean(averages, "step/contact_stiffness_ratio");
   if (!(stiffness > kContactStiffnessWarning)) return "";
   char text[600];

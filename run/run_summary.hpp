@@ -19,7 +19,6 @@ constexpr double kRetryWarning = 1.0;
 // converged at a ratio of 8 (k_n = 10⁴, γ̂ = 10), 4 % low at 11 (k_n = 10³, γ̂ = 0.3) and 15–20 % low at 14–15
 // (k_n = 10⁴ at γ̂ = 1, 10⁵ at γ̂ = 10; docs/step-targets.md).
 constexpr double kContactStiffnessWarning = 10.0;
-constexpr double kDefaultMaxDisplacement = 1e-3;  // time.max_displacement's default (core/scene.hpp)
 // The warning for a steady state above that ratio, for runs at the default step or a shorter displacement bound
 // (where it was calibrated); empty otherwise.
 std::string contact_stiffness_warning(const Scene& scene, const nlohmann::json& averages);

@@ -50,7 +50,6 @@ TEST_CASE("a steady state whose step is far beyond its contacts' relaxation time
     return a;
   };
   const Scene scene;  // the default step
-  REQUIRE(scene.time.max_displacement == kDefaultMaxDisplacement);
   CHECK(contact_stiffness_warning(scene, with_ratio(7.95)).empty());  // k_n = 10⁴ at γ̂ = 10: converged
   CHECK(contact_stiffness_warning(scene, with_ratio(kContactStiffnessWarning)).empty());
   const std::string text = contact_stiffness_warning(scene, with_ratio(14.56));  // k_n = 10⁵ at γ̂ = 10: 15 % low
